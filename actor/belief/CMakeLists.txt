@@ -1,0 +1,1 @@
+target_sources(qs_actor PRIVATE)

@@ -1,0 +1,1 @@
+# qs-render and other actor-side binaries

@@ -1,0 +1,6 @@
+# qs_common: code both roles need (config, errors, RNG, nn, transport, io, statistics).
+add_library(qs_common STATIC)
+target_include_directories(qs_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qs_common PUBLIC qs_proto Eigen3::Eigen spdlog::spdlog Threads::Threads OpenMP::OpenMP_CXX)
+target_sources(qs_common PRIVATE config.cpp logging.cpp)
+add_subdirectory(nn)

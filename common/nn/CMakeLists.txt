@@ -1,0 +1,2 @@
+# Policy network: layers with forward/backward, PolicyNet, flat parameter store.
+# target_sources(qs_common PRIVATE ...)

@@ -1,0 +1,1 @@
+# Launcher, monitor and configs live here; nothing to build yet.

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that quadsearch needs to build, test and run.
+# Idempotent: packages already present are left alone. apt only, nothing downloaded otherwise.
+#   deploy/setup.sh              build + test + run dependencies
+#   deploy/setup.sh --reference  also PyTorch/SciPy, for regenerating the reference golden files
+#                                and for the PyTorch baseline benchmark
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libeigen3-dev libembree-dev
+  cyclonedds-dev cyclonedds-tools
+  libprotobuf-dev protobuf-compiler
+  libopencv-dev libspdlog-dev
+  libgtest-dev libgmock-dev
+  gnuplot-nox
+  iproute2 procps
+)
+if [[ "${1:-}" == "--reference" ]]; then
+  packages+=(python3 python3-numpy python3-torch python3-scipy)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+sudo_cmd=()
+if [[ $(id -u) -ne 0 ]]; then sudo_cmd=(sudo); fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"

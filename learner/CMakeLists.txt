@@ -1,0 +1,1 @@
+# qs_learner: PPO (rollout batch, GAE, minibatches, losses), optimiser, checkpoints, the service.
