@@ -8,3 +8,4 @@ endfunction()
 
 add_subdirectory(common)
 add_subdirectory(actor)
+add_subdirectory(learner)

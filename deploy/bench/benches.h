@@ -1,0 +1,11 @@
+// One entry point per benchmark family; each parses its own options and returns an exit code.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace qs::bench {
+
+int RunEnvBench(const std::vector<std::string>& args);  // env_bench.cpp
+
+}  // namespace qs::bench

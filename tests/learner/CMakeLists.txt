@@ -1,0 +1,1 @@
+# qs_add_test(test_learner ...) linking qs_learner
