@@ -1,1 +1,1 @@
-target_sources(qs_actor PRIVATE)
+target_sources(qs_actor PRIVATE embree_scene.cpp depth_camera.cpp collision.cpp)

@@ -1,1 +1,2 @@
-# qs_add_test(test_actor_sim ...) linking qs_actor
+qs_add_test(test_actor_sim depth_camera_test.cpp collision_test.cpp)
+target_link_libraries(test_actor_sim PRIVATE qs_actor)

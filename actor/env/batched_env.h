@@ -1,0 +1,47 @@
+// K SearchEnvs stepped together on a thread pool, finished episodes reset automatically.
+//
+// Step(actions) steps env k with actions[k] on the pool and returns one StepResult per env.
+// When an episode ends (terminated or truncated), that env is reset at once to the next seed of
+// its sequence: results[k] keeps the final step's reward, flags and info (EnvPool / Gym vector-env
+// convention) while results[k].observation is already the first observation of the new episode;
+// Episode seeds: env k's j-th episode uses
+// seed_base + k + j * K, so no two envs (and, given disjoint bases, no two actors) play the same
+// world. Not thread-safe itself; the envs are stepped in parallel inside.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "actor/env/search_env.h"
+#include "common/thread_pool.h"
+
+namespace qs {
+
+class BatchedEnv {
+ public:
+  // num_threads workers besides the caller (0: step on the calling thread).
+  BatchedEnv(const ScenarioConfig& scenario, const EnvConfig& env, int num_envs, uint64_t seed_base, int num_threads);
+
+  int size() const { return static_cast<int>(envs_.size()); }
+  // Resets every env to its first seed; returns their observations.
+  std::vector<const Observation*> Reset();
+  const std::vector<StepResult>& Step(const std::vector<int>& actions);
+
+  SearchEnv& env(int k) { return *envs_[k]; }
+  const SearchEnv& env(int k) const { return *envs_[k]; }
+  uint64_t current_seed(int k) const { return seeds_[k]; }
+  int episodes_started(int k) const { return episodes_[k]; }
+
+ private:
+  uint64_t SeedFor(int k, int episode) const;
+
+  std::vector<std::unique_ptr<SearchEnv>> envs_;
+  std::vector<uint64_t> seeds_;
+  std::vector<int> episodes_;
+  std::vector<StepResult> results_;
+  uint64_t seed_base_;
+  ThreadPool pool_;
+};
+
+}  // namespace qs
