@@ -16,7 +16,9 @@ void ValidateMaps(const MapConfig& c) {
 EgocentricMaps::EgocentricMaps(const MapConfig& cfg, float floor_x, float floor_y, float cell_size)
     : size_(cfg.size_px()), local_extent_(cfg.local_extent()), cell_(cell_size) {
   ValidateMaps(cfg);
-  global_extent_ = 2.0f * std::hypot(floor_x, floor_y);
+  // Twice the floor diagonal, plus 2 px of margin on each side so that interpolation never
+  // clips the floor's far corner when the drone stands in the opposite one.
+  global_extent_ = 2.0f * std::hypot(floor_x, floor_y) * size_ / (size_ - 4.0f);
   const double px_per_m = size_ / static_cast<double>(global_extent_);
   global_src_size_ = cv::Size(std::max(1, static_cast<int>(std::lround(floor_x * px_per_m))),
                               std::max(1, static_cast<int>(std::lround(floor_y * px_per_m))));

@@ -2,8 +2,8 @@
 // drone and rotated so that its heading points up (row 0 is straight ahead, column 0 is left).
 //
 // local:  local_extent x local_extent metres (5 m) centred on the drone.
-// global: centred on the drone too, with an extent of twice the floor diagonal, so the whole floor
-//         is inside the map at any pose and any heading.
+// global: centred on the drone too, with an extent of twice the floor diagonal (plus a 2 px
+//         margin), so the whole floor is inside the map at any pose and any heading.
 // Both are size_px x size_px (84), entropy in bits scaled to 0..255. Outside the floor the maps
 // hold 0: there is nothing to learn there (see docs/decisions.md). The global map is area-averaged
 // to its scale before rotation, so small unexplored regions are not aliased away.

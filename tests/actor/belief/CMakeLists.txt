@@ -1,1 +1,2 @@
-# qs_add_test(test_actor_belief ...) linking qs_actor
+qs_add_test(test_actor_belief belief_map_test.cpp target_sensor_test.cpp egocentric_maps_test.cpp)
+target_link_libraries(test_actor_belief PRIVATE qs_actor)
