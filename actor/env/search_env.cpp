@@ -70,7 +70,8 @@ const Observation& SearchEnv::Reset(uint64_t seed) {
   sensor_->SetWorld(world_, *belief_);
   if (!maps_) maps_.emplace(env_.maps(), world_.size_x, world_.size_y, env_.belief().cell_size());
   rng_.Seed(DeriveSeed(seed, /*stream=*/0x5e45));
-  alpha_ = belief_->num_observable() > 0 ? world_.size_x * world_.size_y / belief_->num_observable() : 0.0;
+  const double area = static_cast<double>(world_.size_x) * world_.size_y;
+  alpha_ = belief_->num_observable() > 0 ? area / belief_->num_observable() : 0.0;
   pose_ = world_.start;
   rendered_pose_.reset();
   step_ = 0;

@@ -1,1 +1,2 @@
-# qs_add_test(test_actor_env ...) linking qs_actor
+qs_add_test(test_actor_env search_env_test.cpp)
+target_link_libraries(test_actor_env PRIVATE qs_actor)
