@@ -1,7 +1,7 @@
 # Protobuf messages shared by every process (and by the rollout store on disk).
 # protoc runs with the repository root as import path, so generated code includes
 # "proto/<name>.pb.h" and lands in <build>/proto/.
-set(QS_PROTOS config)
+set(QS_PROTOS config weights)
 set(qs_proto_sources)
 foreach(name IN LISTS QS_PROTOS)
   set(out ${CMAKE_BINARY_DIR}/proto/${name}.pb)

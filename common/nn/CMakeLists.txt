@@ -1,2 +1,15 @@
-# Policy network: layers with forward/backward, PolicyNet, flat parameter store.
-# target_sources(qs_common PRIVATE ...)
+# Policy network: layers with forward/backward, PolicyNet, flat parameter store (DESIGN.md §3).
+target_sources(qs_common PRIVATE
+  tensor.cpp
+  param_layout.cpp
+  init.cpp
+  linear.cpp
+  relu.cpp
+  concat.cpp
+  conv2d.cpp
+  lstm.cpp
+  categorical.cpp
+  mlp_head.cpp
+  network_config.cpp
+  policy_net.cpp
+  weights_io.cpp)

@@ -1,0 +1,29 @@
+#include "common/nn/linear.h"
+
+#include "common/nn/tensor.h"
+
+namespace qs::nn {
+
+template <typename T>
+void LinearForward(const LinearShape& s, int64_t n, const T* x, const T* w, const T* b, T* y) {
+  auto Y = Mat(y, n, s.out);                          // [N, out]
+  Y.noalias() = Mat(x, n, s.in) * Mat(w, s.out, s.in).transpose();
+  Y.rowwise() += Row(b, s.out);
+}
+
+template <typename T>
+void LinearBackward(const LinearShape& s, int64_t n, const T* x, const T* w, const T* dy, T* dx, T* dw, T* db) {
+  const auto dY = Mat(dy, n, s.out);                  // [N, out]
+  if (dx) Mat(dx, n, s.in).noalias() += dY * Mat(w, s.out, s.in);
+  Mat(dw, s.out, s.in).noalias() += dY.transpose() * Mat(x, n, s.in);
+  Row(db, s.out) += dY.colwise().sum();
+}
+
+template void LinearForward<float>(const LinearShape&, int64_t, const float*, const float*, const float*, float*);
+template void LinearForward<double>(const LinearShape&, int64_t, const double*, const double*, const double*, double*);
+template void LinearBackward<float>(const LinearShape&, int64_t, const float*, const float*, const float*, float*,
+                                    float*, float*);
+template void LinearBackward<double>(const LinearShape&, int64_t, const double*, const double*, const double*,
+                                     double*, double*, double*);
+
+}  // namespace qs::nn

@@ -1,0 +1,37 @@
+#include "common/nn/mlp_head.h"
+
+#include <algorithm>
+
+#include "common/nn/linear.h"
+#include "common/nn/relu.h"
+
+namespace qs::nn {
+
+template <typename T>
+void MlpHeadForward(const MlpHeadShape& s, int64_t n, const T* x, const T* w1, const T* b1, const T* w2, const T* b2,
+                    T* hidden, T* y) {
+  LinearForward<T>({s.in, s.hidden}, n, x, w1, b1, hidden);
+  ReluForward<T>(n * s.hidden, hidden);
+  LinearForward<T>({s.hidden, s.out}, n, hidden, w2, b2, y);
+}
+
+template <typename T>
+void MlpHeadBackward(const MlpHeadShape& s, int64_t n, const T* x, const T* w1, const T* w2, const T* hidden,
+                     const T* dy, T* dhidden, T* dx, T* dw1, T* db1, T* dw2, T* db2) {
+  std::fill(dhidden, dhidden + n * s.hidden, T(0));
+  LinearBackward<T>({s.hidden, s.out}, n, hidden, w2, dy, dhidden, dw2, db2);
+  ReluBackward<T>(n * s.hidden, hidden, dhidden);
+  LinearBackward<T>({s.in, s.hidden}, n, x, w1, dhidden, dx, dw1, db1);
+}
+
+template void MlpHeadForward<float>(const MlpHeadShape&, int64_t, const float*, const float*, const float*,
+                                    const float*, const float*, float*, float*);
+template void MlpHeadForward<double>(const MlpHeadShape&, int64_t, const double*, const double*, const double*,
+                                     const double*, const double*, double*, double*);
+template void MlpHeadBackward<float>(const MlpHeadShape&, int64_t, const float*, const float*, const float*,
+                                     const float*, const float*, float*, float*, float*, float*, float*, float*);
+template void MlpHeadBackward<double>(const MlpHeadShape&, int64_t, const double*, const double*, const double*,
+                                      const double*, const double*, double*, double*, double*, double*, double*,
+                                      double*);
+
+}  // namespace qs::nn

@@ -1,0 +1,35 @@
+// The shape of PolicyNet, as plain values, and its conversion from the NetworkConfig message.
+#pragma once
+
+#include <cstdint>
+
+#include "proto/config.pb.h"
+
+namespace qs::nn {
+
+struct PolicyNetConfig {
+  int64_t image_size = 84;        // S: each of the three images is S x S
+  int64_t conv1_channels = 32;    // 8x8 stride 4
+  int64_t conv2_channels = 64;    // 4x4 stride 2
+  int64_t conv3_channels = 64;    // 3x3 stride 1
+  int64_t encoder_features = 256; // F: FC after each CNN
+  int64_t action_vector_size = 9; // V
+  int64_t action_features = 64;   // E: action-vector embedding
+  int64_t lstm_hidden = 256;      // H
+  int64_t head_hidden = 64;       // actor and critic hidden width
+  int64_t n_actions = 6;          // A
+  uint64_t init_seed = 1;
+
+  static constexpr int kImages = 3;  // depth, local entropy map, global entropy map
+  // LSTM input: three encodings and the action embedding (832 for the thesis network).
+  int64_t concat_features() const { return kImages * encoder_features + action_features; }
+};
+
+// Checks ranges (ConfigError naming the field), including that the image survives the three
+// convolutions (image_size >= 36).
+void ValidateNetwork(const NetworkConfig& cfg);
+
+// Validates and converts.
+PolicyNetConfig FromProto(const NetworkConfig& cfg);
+
+}  // namespace qs::nn

@@ -1,0 +1,326 @@
+#include "common/nn/policy_net.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <string>
+
+#include "common/nn/categorical.h"
+#include "common/nn/concat.h"
+#include "common/nn/conv2d.h"
+#include "common/nn/init.h"
+#include "common/nn/linear.h"
+#include "common/nn/lstm.h"
+#include "common/nn/mlp_head.h"
+#include "common/nn/relu.h"
+
+namespace qs::nn {
+
+ObsView PackedObs(const uint8_t* obs, const float* action_vec, int64_t image_size) {
+  ObsView v;
+  const int64_t plane = image_size * image_size;
+  for (int k = 0; k < PolicyNetConfig::kImages; ++k) v.images[k] = obs + k * plane;
+  v.image_stride = PolicyNetConfig::kImages * plane;
+  v.action_vec = action_vec;
+  return v;
+}
+
+namespace {
+
+const char* const kImageNames[PolicyNetConfig::kImages] = {"depth", "local", "global"};
+
+struct EncoderShapes {
+  Conv2dShape c1, c2, c3;
+  LinearShape fc;
+};
+
+EncoderShapes MakeEncoderShapes(const PolicyNetConfig& cfg) {
+  EncoderShapes e;
+  const int64_t s = cfg.image_size;
+  e.c1 = {s, s, 1, cfg.conv1_channels, 8, 4};
+  e.c2 = {e.c1.out_h(), e.c1.out_w(), cfg.conv1_channels, cfg.conv2_channels, 4, 2};
+  e.c3 = {e.c2.out_h(), e.c2.out_w(), cfg.conv2_channels, cfg.conv3_channels, 3, 1};
+  e.fc = {e.c3.out_size(), cfg.encoder_features};
+  return e;
+}
+
+}  // namespace
+
+// Offsets of every tensor in the parameter buffer (and in grads, Adam moments).
+template <typename T>
+struct PolicyNetT<T>::Offsets {
+  struct Encoder {
+    int64_t c1w, c1b, c2w, c2b, c3w, c3b, fcw, fcb;
+  } enc[PolicyNetConfig::kImages];
+  int64_t emb_w, emb_b;
+  int64_t lstm_wih, lstm_whh, lstm_bih, lstm_bhh;
+  int64_t actor_w1, actor_b1, actor_w2, actor_b2;
+  int64_t critic_w1, critic_b1, critic_w2, critic_b2;
+};
+
+// Activations of the last forward (N = rows it was sized for) and, for the training workspace,
+// the gradient buffers of the backward. Every buffer is [N, ...] row-major.
+template <typename T>
+struct PolicyNetT<T>::Workspace {
+  std::vector<T> a1[PolicyNetConfig::kImages];    // [N, OH1, OW1, C1] post-ReLU
+  std::vector<T> a2[PolicyNetConfig::kImages];    // [N, OH2, OW2, C2]
+  std::vector<T> a3[PolicyNetConfig::kImages];    // [N, OH3, OW3, C3] = FC input (y, x, c order)
+  std::vector<T> feat[PolicyNetConfig::kImages];  // [N, F] post-ReLU
+  std::vector<T> av;                              // [N, V] action vector as T
+  std::vector<T> emb;                             // [N, E] post-ReLU
+  std::vector<T> x;                               // [N, 3F + E] LSTM input
+  std::vector<T> gates, hp, cp, c, h;             // [N, 4H], [N, H] x 4 (LstmCache)
+  std::vector<T> actor_hidden, logits;            // [N, 64], [N, A]
+  std::vector<T> critic_hidden, values;           // [N, 64], [N]
+  // Backward only. Encoders are differentiated one after the other and share d_a*.
+  std::vector<T> d_a1, d_a2, d_a3;                // [N, OH, OW, C] of one encoder
+  std::vector<T> d_feat[PolicyNetConfig::kImages];// [N, F]
+  std::vector<T> d_emb, dx, dh, dgates;           // [N, E], [N, 3F+E], [N, H], [N, 4H]
+  std::vector<T> d_hidden;                        // [N, 64] head scratch
+  // The state entering step 0 (the forward reads it there; the backward needs nothing of it).
+  int64_t steps = 0, batch = 0;
+
+  LstmCache<T> lstm() { return {gates.data(), hp.data(), cp.data(), c.data(), h.data()}; }
+
+  int64_t bytes() const {
+    size_t n = 0;
+    for (int k = 0; k < PolicyNetConfig::kImages; ++k)
+      n += a1[k].capacity() + a2[k].capacity() + a3[k].capacity() + feat[k].capacity() + d_feat[k].capacity();
+    for (const auto* v : {&av, &emb, &x, &gates, &hp, &cp, &c, &h, &actor_hidden, &logits, &critic_hidden, &values,
+                          &d_a1, &d_a2, &d_a3, &d_emb, &dx, &dh, &dgates, &d_hidden})
+      n += v->capacity();
+    return static_cast<int64_t>(n * sizeof(T));
+  }
+};
+
+template <typename T>
+PolicyNetT<T>::PolicyNetT(const PolicyNetConfig& cfg)
+    : cfg_(cfg), off_(std::make_unique<Offsets>()), act_ws_(std::make_unique<Workspace>()),
+      train_ws_(std::make_unique<Workspace>()) {
+  assert(cfg.image_size >= 36);
+  const EncoderShapes e = MakeEncoderShapes(cfg);
+  for (int k = 0; k < PolicyNetConfig::kImages; ++k) {
+    const std::string p = kImageNames[k];
+    auto& o = off_->enc[k];
+    o.c1w = layout_.Add(p + ".conv1.weight", {e.c1.out_c, e.c1.kernel, e.c1.kernel, e.c1.in_c});
+    o.c1b = layout_.Add(p + ".conv1.bias", {e.c1.out_c});
+    o.c2w = layout_.Add(p + ".conv2.weight", {e.c2.out_c, e.c2.kernel, e.c2.kernel, e.c2.in_c});
+    o.c2b = layout_.Add(p + ".conv2.bias", {e.c2.out_c});
+    o.c3w = layout_.Add(p + ".conv3.weight", {e.c3.out_c, e.c3.kernel, e.c3.kernel, e.c3.in_c});
+    o.c3b = layout_.Add(p + ".conv3.bias", {e.c3.out_c});
+    o.fcw = layout_.Add(p + ".fc.weight", {e.fc.out, e.fc.in});
+    o.fcb = layout_.Add(p + ".fc.bias", {e.fc.out});
+  }
+  const int64_t H = cfg.lstm_hidden, Hh = cfg.head_hidden;
+  off_->emb_w = layout_.Add("action.fc.weight", {cfg.action_features, cfg.action_vector_size});
+  off_->emb_b = layout_.Add("action.fc.bias", {cfg.action_features});
+  off_->lstm_wih = layout_.Add("lstm.weight_ih", {4 * H, cfg.concat_features()});
+  off_->lstm_whh = layout_.Add("lstm.weight_hh", {4 * H, H});
+  off_->lstm_bih = layout_.Add("lstm.bias_ih", {4 * H});
+  off_->lstm_bhh = layout_.Add("lstm.bias_hh", {4 * H});
+  off_->actor_w1 = layout_.Add("actor.fc1.weight", {Hh, H});
+  off_->actor_b1 = layout_.Add("actor.fc1.bias", {Hh});
+  off_->actor_w2 = layout_.Add("actor.out.weight", {cfg.n_actions, Hh});
+  off_->actor_b2 = layout_.Add("actor.out.bias", {cfg.n_actions});
+  off_->critic_w1 = layout_.Add("critic.fc1.weight", {Hh, H});
+  off_->critic_b1 = layout_.Add("critic.fc1.bias", {Hh});
+  off_->critic_w2 = layout_.Add("critic.out.weight", {1, Hh});
+  off_->critic_b2 = layout_.Add("critic.out.bias", {1});
+  params_.assign(static_cast<size_t>(layout_.size()), T(0));
+  grads_.assign(static_cast<size_t>(layout_.size()), T(0));
+  Initialize(cfg.init_seed);
+}
+
+template <typename T>
+PolicyNetT<T>::~PolicyNetT() = default;
+
+template <typename T>
+void PolicyNetT<T>::ZeroGrad() {
+  std::fill(grads_.begin(), grads_.end(), T(0));
+}
+
+template <typename T>
+void PolicyNetT<T>::Initialize(uint64_t seed) {
+  const auto& tensors = layout_.tensors();
+  for (size_t i = 0; i < tensors.size(); ++i) {
+    const ParamTensor& t = tensors[i];
+    T* p = params_.data() + t.offset;
+    if (t.shape.size() == 1) {  // every bias
+      std::fill(p, p + t.size(), T(0));
+      continue;
+    }
+    double gain = std::sqrt(2.0);
+    if (t.name == "actor.out.weight") gain = 0.01;
+    else if (t.name == "critic.out.weight") gain = 1.0;
+    else if (t.name.rfind("lstm.", 0) == 0) gain = 1.0;
+    Rng rng(DeriveSeed(seed, i));
+    OrthogonalInit(p, t.shape[0], t.size() / t.shape[0], gain, rng);
+  }
+}
+
+template <typename T>
+void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* h0, const T* c0, int64_t steps,
+                            int64_t batch, Workspace& ws) {
+  const PolicyNetConfig& cfg = cfg_;
+  const EncoderShapes e = MakeEncoderShapes(cfg);
+  const int64_t N = steps * batch, F = cfg.encoder_features, E = cfg.action_features, V = cfg.action_vector_size;
+  const int64_t H = cfg.lstm_hidden, Hh = cfg.head_hidden, A = cfg.n_actions, X = cfg.concat_features();
+  const T* P = params_.data();
+  ws.steps = steps;
+  ws.batch = batch;
+  const T scale = T(1) / T(255);
+  for (int k = 0; k < PolicyNetConfig::kImages; ++k) {
+    const auto& o = off_->enc[k];
+    T* a1 = Reserve(ws.a1[k], N * e.c1.out_size());
+    T* a2 = Reserve(ws.a2[k], N * e.c2.out_size());
+    T* a3 = Reserve(ws.a3[k], N * e.c3.out_size());
+    T* feat = Reserve(ws.feat[k], N * F);
+    Conv2dForward<T, uint8_t>(e.c1, N, obs.images[k], obs.image_stride, scale, P + o.c1w, P + o.c1b, a1);
+    ReluForward<T>(N * e.c1.out_size(), a1);
+    Conv2dForward<T, T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, P + o.c2b, a2);
+    ReluForward<T>(N * e.c2.out_size(), a2);
+    Conv2dForward<T, T>(e.c3, N, a2, e.c2.out_size(), T(1), P + o.c3w, P + o.c3b, a3);
+    ReluForward<T>(N * e.c3.out_size(), a3);
+    LinearForward<T>(e.fc, N, a3, P + o.fcw, P + o.fcb, feat);
+    ReluForward<T>(N * F, feat);
+  }
+  T* av = Reserve(ws.av, N * V);
+  for (int64_t i = 0; i < N * V; ++i) av[i] = static_cast<T>(obs.action_vec[i]);
+  T* emb = Reserve(ws.emb, N * E);
+  LinearForward<T>({V, E}, N, av, P + off_->emb_w, P + off_->emb_b, emb);
+  ReluForward<T>(N * E, emb);
+  T* x = Reserve(ws.x, N * X);
+  ConcatForward<T>(N, {ws.feat[0].data(), ws.feat[1].data(), ws.feat[2].data(), emb}, {F, F, F, E}, x);
+
+  Reserve(ws.gates, N * 4 * H);
+  Reserve(ws.hp, N * H);
+  Reserve(ws.cp, N * H);
+  Reserve(ws.c, N * H);
+  Reserve(ws.h, N * H);
+  LstmForward<T>({X, H}, steps, batch, x, starts, h0, c0, P + off_->lstm_wih, P + off_->lstm_whh,
+                 P + off_->lstm_bih, P + off_->lstm_bhh, ws.lstm());
+
+  MlpHeadForward<T>({H, Hh, A}, N, ws.h.data(), P + off_->actor_w1, P + off_->actor_b1, P + off_->actor_w2,
+                    P + off_->actor_b2, Reserve(ws.actor_hidden, N * Hh), Reserve(ws.logits, N * A));
+  MlpHeadForward<T>({H, Hh, 1}, N, ws.h.data(), P + off_->critic_w1, P + off_->critic_b1, P + off_->critic_w2,
+                    P + off_->critic_b2, Reserve(ws.critic_hidden, N * Hh), Reserve(ws.values, N));
+}
+
+template <typename T>
+void PolicyNetT<T>::Act(const ActInput& in, const ActOutput& out, ActMode mode, Rng* rng) {
+  Workspace& ws = *act_ws_;
+  const int64_t K = in.k, H = cfg_.lstm_hidden, A = cfg_.n_actions;
+  Forward(in.obs, in.episode_start, in.h, in.c, 1, K, ws);
+  std::copy(ws.h.data(), ws.h.data() + K * H, out.h);
+  std::copy(ws.c.data(), ws.c.data() + K * H, out.c);
+  std::vector<T> logp_all(static_cast<size_t>(K * A));  // [K, A]
+  LogSoftmax<T>(K, A, ws.logits.data(), logp_all.data());
+  for (int64_t i = 0; i < K; ++i) {
+    const T* lp = logp_all.data() + i * A;
+    const int32_t a = mode == ActMode::kSample ? SampleCategorical<T>(lp, A, *rng) : ArgmaxCategorical<T>(lp, A);
+    if (out.action) out.action[i] = a;
+    if (out.logp) out.logp[i] = static_cast<float>(lp[a]);
+    if (out.value) out.value[i] = static_cast<float>(ws.values[i]);
+    if (out.logits)
+      for (int64_t j = 0; j < A; ++j) out.logits[i * A + j] = static_cast<float>(ws.logits[i * A + j]);
+  }
+}
+
+template <typename T>
+void PolicyNetT<T>::Evaluate(const SequenceInput& in) {
+  last_ = in;
+  Forward(in.obs, in.episode_start, in.h0, in.c0, in.steps, in.batch, *train_ws_);
+}
+
+template <typename T>
+const T* PolicyNetT<T>::logits() const {
+  return train_ws_->logits.data();
+}
+template <typename T>
+const T* PolicyNetT<T>::values() const {
+  return train_ws_->values.data();
+}
+template <typename T>
+const T* PolicyNetT<T>::final_h() const {
+  return train_ws_->h.data() + (train_ws_->steps - 1) * train_ws_->batch * cfg_.lstm_hidden;
+}
+template <typename T>
+const T* PolicyNetT<T>::final_c() const {
+  return train_ws_->c.data() + (train_ws_->steps - 1) * train_ws_->batch * cfg_.lstm_hidden;
+}
+
+template <typename T>
+void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
+  Workspace& ws = *train_ws_;
+  const SequenceInput& in = last_;
+  const PolicyNetConfig& cfg = cfg_;
+  const EncoderShapes e = MakeEncoderShapes(cfg);
+  const int64_t N = in.steps * in.batch, F = cfg.encoder_features, E = cfg.action_features,
+                V = cfg.action_vector_size;
+  const int64_t H = cfg.lstm_hidden, Hh = cfg.head_hidden, A = cfg.n_actions, X = cfg.concat_features();
+  const T* P = params_.data();
+  T* G = grads_.data();
+  auto zeroed = [](std::vector<T>& v, int64_t n) {
+    T* p = Reserve(v, n);
+    std::fill(p, p + n, T(0));
+    return p;
+  };
+
+  // Heads (in reverse of the forward: critic, then actor), both into dh.
+  T* dh = zeroed(ws.dh, N * H);
+  T* d_hidden = Reserve(ws.d_hidden, N * Hh);
+  if (dvalues)
+    MlpHeadBackward<T>({H, Hh, 1}, N, ws.h.data(), P + off_->critic_w1, P + off_->critic_w2, ws.critic_hidden.data(),
+                       dvalues, d_hidden, dh, G + off_->critic_w1, G + off_->critic_b1, G + off_->critic_w2,
+                       G + off_->critic_b2);
+  if (dlogits)
+    MlpHeadBackward<T>({H, Hh, A}, N, ws.h.data(), P + off_->actor_w1, P + off_->actor_w2, ws.actor_hidden.data(),
+                       dlogits, d_hidden, dh, G + off_->actor_w1, G + off_->actor_b1, G + off_->actor_w2,
+                       G + off_->actor_b2);
+
+  // LSTM, into the concatenated input.
+  T* dx = zeroed(ws.dx, N * X);
+  LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + off_->lstm_wih, P + off_->lstm_whh,
+                  ws.lstm(), dh, Reserve(ws.dgates, N * 4 * H), dx, G + off_->lstm_wih, G + off_->lstm_whh,
+                  G + off_->lstm_bih, G + off_->lstm_bhh, nullptr, nullptr);
+
+  // Split.
+  T* d_feat[PolicyNetConfig::kImages];
+  for (int k = 0; k < PolicyNetConfig::kImages; ++k) d_feat[k] = zeroed(ws.d_feat[k], N * F);
+  T* d_emb = zeroed(ws.d_emb, N * E);
+  ConcatBackward<T>(N, {d_feat[0], d_feat[1], d_feat[2], d_emb}, {F, F, F, E}, dx);
+
+  // Action embedding (its input is an observation: no input gradient).
+  ReluBackward<T>(N * E, ws.emb.data(), d_emb);
+  LinearBackward<T>({V, E}, N, ws.av.data(), P + off_->emb_w, d_emb, nullptr, G + off_->emb_w, G + off_->emb_b);
+
+  // Encoders, last first.
+  const T scale = T(1) / T(255);
+  for (int k = PolicyNetConfig::kImages - 1; k >= 0; --k) {
+    const auto& o = off_->enc[k];
+    ReluBackward<T>(N * F, ws.feat[k].data(), d_feat[k]);
+    T* d_a3 = zeroed(ws.d_a3, N * e.c3.out_size());
+    LinearBackward<T>(e.fc, N, ws.a3[k].data(), P + o.fcw, d_feat[k], d_a3, G + o.fcw, G + o.fcb);
+    ReluBackward<T>(N * e.c3.out_size(), ws.a3[k].data(), d_a3);
+    T* d_a2 = zeroed(ws.d_a2, N * e.c2.out_size());
+    Conv2dBackward<T, T>(e.c3, N, ws.a2[k].data(), e.c2.out_size(), T(1), P + o.c3w, d_a3, G + o.c3w, G + o.c3b,
+                         d_a2);
+    ReluBackward<T>(N * e.c2.out_size(), ws.a2[k].data(), d_a2);
+    T* d_a1 = zeroed(ws.d_a1, N * e.c1.out_size());
+    Conv2dBackward<T, T>(e.c2, N, ws.a1[k].data(), e.c1.out_size(), T(1), P + o.c2w, d_a2, G + o.c2w, G + o.c2b,
+                         d_a1);
+    ReluBackward<T>(N * e.c1.out_size(), ws.a1[k].data(), d_a1);
+    Conv2dBackward<T, uint8_t>(e.c1, N, in.obs.images[k], in.obs.image_stride, scale, P + o.c1w, d_a1, G + o.c1w,
+                               G + o.c1b, nullptr);
+  }
+}
+
+template <typename T>
+int64_t PolicyNetT<T>::workspace_bytes() const {
+  return act_ws_->bytes() + train_ws_->bytes();
+}
+
+template class PolicyNetT<float>;
+template class PolicyNetT<double>;
+
+}  // namespace qs::nn

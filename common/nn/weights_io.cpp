@@ -1,0 +1,88 @@
+#include "common/nn/weights_io.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "common/error.h"
+
+namespace qs::nn {
+
+PolicyWeights ToWeightsProto(const ParamLayout& layout, const float* params, uint64_t version) {
+  PolicyWeights msg;
+  msg.set_version(version);
+  msg.set_layout_hash(layout.Hash());
+  for (const ParamTensor& t : layout.tensors()) {
+    TensorLayout* tl = msg.add_layout();
+    tl->set_name(t.name);
+    for (int64_t d : t.shape) tl->add_shape(d);
+    tl->set_offset(t.offset);
+  }
+  msg.mutable_parameters()->Add(params, params + layout.size());
+  return msg;
+}
+
+uint64_t LoadWeightsProto(const PolicyWeights& msg, const ParamLayout& layout, float* params) {
+  std::ostringstream err;
+  if (msg.layout_hash() != layout.Hash()) {
+    err << "weights have layout hash " << std::hex << msg.layout_hash() << ", this network's is " << layout.Hash()
+        << std::dec << ": ";
+    // Name the first difference, which is what a person needs to see.
+    const auto& ts = layout.tensors();
+    const int n = std::min<int>(msg.layout_size(), static_cast<int>(ts.size()));
+    bool found = false;
+    for (int i = 0; i < n && !found; ++i) {
+      const TensorLayout& m = msg.layout(i);
+      Shape ms(m.shape().begin(), m.shape().end());
+      if (m.name() != ts[i].name || ms != ts[i].shape) {
+        err << "tensor " << i << " is " << m.name() << ' ' << ShapeString(ms) << " in the weights but "
+            << ts[i].name << ' ' << ShapeString(ts[i].shape) << " here";
+        found = true;
+      }
+    }
+    if (!found) err << msg.layout_size() << " tensors in the weights, " << ts.size() << " here";
+    throw LayoutError(err.str());
+  }
+  const auto& ts = layout.tensors();
+  if (msg.layout_size() != static_cast<int>(ts.size()))
+    throw LayoutError("weights list " + std::to_string(msg.layout_size()) + " tensors, the layout has " +
+                      std::to_string(ts.size()));
+  for (size_t i = 0; i < ts.size(); ++i) {
+    const TensorLayout& m = msg.layout(static_cast<int>(i));
+    const Shape ms(m.shape().begin(), m.shape().end());
+    if (m.name() != ts[i].name || ms != ts[i].shape || m.offset() != ts[i].offset)
+      throw LayoutError("weights tensor " + std::to_string(i) + " (" + m.name() + ' ' + ShapeString(ms) + " @" +
+                        std::to_string(m.offset()) + ") does not match " + ts[i].name + ' ' +
+                        ShapeString(ts[i].shape) + " @" + std::to_string(ts[i].offset));
+  }
+  if (msg.parameters_size() != layout.size())
+    throw LayoutError("weights hold " + std::to_string(msg.parameters_size()) + " values, the layout needs " +
+                      std::to_string(layout.size()));
+  for (int64_t i = 0; i < layout.size(); ++i)
+    if (!std::isfinite(msg.parameters(static_cast<int>(i))))
+      throw LayoutError("weights value " + std::to_string(i) + " (in " + layout.TensorAt(i).name + ") is not finite");
+  std::copy(msg.parameters().begin(), msg.parameters().end(), params);
+  return msg.version();
+}
+
+void SaveWeightsFile(const std::string& path, const PolicyWeights& msg) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out || !msg.SerializeToOstream(&out)) throw IoError("cannot write weights to " + tmp);
+    out.flush();
+    if (!out) throw IoError("cannot write weights to " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw IoError("cannot rename " + tmp + " to " + path);
+}
+
+PolicyWeights LoadWeightsFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot open weights file " + path);
+  PolicyWeights msg;
+  if (!msg.ParseFromIstream(&in)) throw IoError("weights file " + path + " does not parse as qs.PolicyWeights");
+  return msg;
+}
+
+}  // namespace qs::nn

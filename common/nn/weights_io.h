@@ -1,0 +1,36 @@
+// PolicyWeights messages (proto/weights.proto) to and from a parameter buffer.
+//
+// A message carries the layout (names, shapes, offsets) and its hash beside the values, so a
+// receiver can tell weights for another network apart from corrupt ones and say which tensor
+// differs. Loading checks, in order: layout hash, every tensor's name/shape/offset, the number of
+// values, and that every value is finite; each failure is a LayoutError with a message naming the
+// first mismatch. Nothing is written to the destination unless every check passed.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "common/nn/param_layout.h"
+#include "common/nn/policy_net.h"
+#include "proto/weights.pb.h"
+
+namespace qs::nn {
+
+PolicyWeights ToWeightsProto(const ParamLayout& layout, const float* params, uint64_t version);
+inline PolicyWeights ToWeightsProto(const PolicyNet& net, uint64_t version) {
+  return ToWeightsProto(net.layout(), net.params(), version);
+}
+
+// Copies msg's parameters into params [layout.size()]. Returns msg.version().
+uint64_t LoadWeightsProto(const PolicyWeights& msg, const ParamLayout& layout, float* params);
+inline uint64_t LoadWeightsProto(const PolicyWeights& msg, PolicyNet* net) {
+  return LoadWeightsProto(msg, net->layout(), net->params());
+}
+
+// Files hold one serialised PolicyWeights. Saving writes path + ".tmp" and renames it over path,
+// so a reader sees the old file or the new one, never half of one. IoError if it cannot.
+void SaveWeightsFile(const std::string& path, const PolicyWeights& msg);
+// IoError if the file cannot be read or does not parse.
+PolicyWeights LoadWeightsFile(const std::string& path);
+
+}  // namespace qs::nn

@@ -1,0 +1,213 @@
+// PolicyNet: layout, initialisation, Act against Evaluate, and the whole network's gradient
+// against finite differences (double, reduced widths).
+#include "common/nn/policy_net.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "tests/common/nn/gradcheck.h"
+
+namespace qs::nn {
+namespace {
+
+using testing::CheckGradient;
+using testing::Dot;
+using testing::GradientMatches;
+using testing::RandomVector;
+
+// Small enough for finite differences over every parameter; 44x44 images leave 2x2 after conv3,
+// so the flatten order is exercised.
+PolicyNetConfig TinyConfig() {
+  PolicyNetConfig c;
+  c.image_size = 44;
+  c.conv1_channels = 2;
+  c.conv2_channels = 3;
+  c.conv3_channels = 4;
+  c.encoder_features = 5;
+  c.action_features = 3;
+  c.lstm_hidden = 4;
+  c.head_hidden = 3;
+  c.init_seed = 11;
+  return c;
+}
+
+struct Inputs {
+  int64_t steps, batch, n;
+  std::vector<uint8_t> obs;    // [N, 3, S, S]
+  std::vector<float> av;       // [N, V]
+  std::vector<uint8_t> starts; // [N]
+  Inputs(const PolicyNetConfig& c, int64_t steps_, int64_t batch_, Rng& rng) : steps(steps_), batch(batch_) {
+    n = steps * batch;
+    obs.resize(n * 3 * c.image_size * c.image_size);
+    for (auto& v : obs) v = static_cast<uint8_t>(rng.Below(256));
+    av.resize(n * c.action_vector_size);
+    for (auto& v : av) v = static_cast<float>(rng.Uniform());
+    starts.assign(n, 0);
+    if (batch > 1) starts[0 * batch + 1] = 1;
+    if (steps > 2) starts[2 * batch + 0] = 1;
+  }
+};
+
+TEST(PolicyNetTest, ThesisLayout) {
+  PolicyNet net(PolicyNetConfig{});
+  const ParamLayout& l = net.layout();
+  EXPECT_EQ(l.Find("depth.conv1.weight").shape, (Shape{32, 8, 8, 1}));
+  EXPECT_EQ(l.Find("local.conv2.weight").shape, (Shape{64, 4, 4, 32}));
+  EXPECT_EQ(l.Find("global.conv3.weight").shape, (Shape{64, 3, 3, 64}));
+  EXPECT_EQ(l.Find("depth.fc.weight").shape, (Shape{256, 3136}));
+  EXPECT_EQ(l.Find("action.fc.weight").shape, (Shape{64, 9}));
+  EXPECT_EQ(l.Find("lstm.weight_ih").shape, (Shape{1024, 832}));
+  EXPECT_EQ(l.Find("lstm.weight_hh").shape, (Shape{1024, 256}));
+  EXPECT_EQ(l.Find("actor.out.weight").shape, (Shape{6, 64}));
+  EXPECT_EQ(l.Find("critic.out.weight").shape, (Shape{1, 64}));
+  // 3 x (2,080 + 32,832 + 36,928 + 803,072) + 640 + 1,116,160 + 16,838 + 16,513.
+  EXPECT_EQ(net.num_params(), 3774887);
+  int64_t end = 0;
+  for (const auto& t : l.tensors()) {
+    EXPECT_EQ(t.offset, end) << t.name;
+    end += t.size();
+  }
+  EXPECT_EQ(end, net.num_params());
+}
+
+TEST(PolicyNetTest, LayoutHashDependsOnShapesOnly) {
+  PolicyNetConfig a = TinyConfig(), b = TinyConfig(), c = TinyConfig();
+  b.init_seed = 99;
+  c.lstm_hidden = 5;
+  PolicyNetT<float> na(a), nb(b), nc(c);
+  EXPECT_EQ(na.layout().Hash(), nb.layout().Hash());
+  EXPECT_NE(na.layout().Hash(), nc.layout().Hash());
+}
+
+TEST(PolicyNetTest, InitialisationIsOrthogonalDeterministicWithZeroBiases) {
+  PolicyNet a(PolicyNetConfig{});
+  auto gram_check = [&](const std::string& name, double gain) {
+    const ParamTensor& t = a.layout().Find(name);
+    const int64_t rows = t.shape[0], cols = t.size() / rows;
+    Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> w(a.params() + t.offset,
+                                                                                             rows, cols);
+    const Eigen::MatrixXd wd = w.cast<double>() / gain;
+    const Eigen::MatrixXd g = rows <= cols ? Eigen::MatrixXd(wd * wd.transpose()) : Eigen::MatrixXd(wd.transpose() * wd);
+    const double err = (g - Eigen::MatrixXd::Identity(g.rows(), g.cols())).cwiseAbs().maxCoeff();
+    EXPECT_LT(err, 1e-4) << name;
+  };
+  gram_check("depth.conv1.weight", std::sqrt(2.0));
+  gram_check("global.fc.weight", std::sqrt(2.0));
+  gram_check("lstm.weight_ih", 1.0);
+  gram_check("actor.fc1.weight", std::sqrt(2.0));
+  gram_check("actor.out.weight", 0.01);
+  gram_check("critic.out.weight", 1.0);
+  for (const auto& t : a.layout().tensors())
+    if (t.shape.size() == 1)
+      for (int64_t i = 0; i < t.size(); ++i) ASSERT_EQ(a.params()[t.offset + i], 0.0f) << t.name;
+  // The three encoders have separate, different weights.
+  const auto& d = a.layout().Find("depth.conv2.weight");
+  const auto& l = a.layout().Find("local.conv2.weight");
+  EXPECT_FALSE(std::equal(a.params() + d.offset, a.params() + d.offset + d.size(), a.params() + l.offset));
+}
+
+TEST(PolicyNetTest, InitialisationIsDeterministicFromTheSeed) {
+  PolicyNet a(TinyConfig()), b(TinyConfig());
+  EXPECT_TRUE(std::equal(a.params(), a.params() + a.num_params(), b.params()));
+  PolicyNetConfig other = TinyConfig();
+  other.init_seed = 2;
+  PolicyNet c(other);
+  EXPECT_FALSE(std::equal(a.params(), a.params() + a.num_params(), c.params()));
+  // Re-initialising with the same seed restores the same values.
+  c.Initialize(TinyConfig().init_seed);
+  EXPECT_TRUE(std::equal(a.params(), a.params() + a.num_params(), c.params()));
+}
+
+TEST(PolicyNetTest, ActStepByStepReproducesEvaluate) {
+  const PolicyNetConfig cfg = TinyConfig();
+  PolicyNet net(cfg);
+  Rng rng(12);
+  // Nonzero biases, so that a dropped bias would show.
+  for (int64_t i = 0; i < net.num_params(); ++i) net.params()[i] += static_cast<float>(rng.Uniform(-0.05, 0.05));
+  Inputs in(cfg, 5, 3, rng);
+  const int64_t H = cfg.lstm_hidden, A = cfg.n_actions, B = in.batch, S = cfg.image_size;
+  std::vector<float> h0(B * H), c0(B * H);
+  for (auto& v : h0) v = static_cast<float>(rng.Uniform(-1, 1));
+  for (auto& v : c0) v = static_cast<float>(rng.Uniform(-1, 1));
+  PolicyNet::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), S), in.starts.data(), h0.data(), c0.data(),
+                               in.steps, B};
+  net.Evaluate(seq);
+  std::vector<float> h = h0, c = c0, logits(B * A), logp(B), value(B);
+  std::vector<int32_t> action(B);
+  Rng act_rng(13);
+  for (int64_t t = 0; t < in.steps; ++t) {
+    const int64_t row = t * B;
+    PolicyNet::ActInput ai{PackedObs(in.obs.data() + row * 3 * S * S, in.av.data() + row * cfg.action_vector_size, S),
+                           in.starts.data() + row, h.data(), c.data(), B};
+    net.Act(ai, {h.data(), c.data(), action.data(), logp.data(), value.data(), logits.data()}, ActMode::kSample,
+            &act_rng);
+    for (int64_t b = 0; b < B; ++b) {
+      EXPECT_NEAR(value[b], net.values()[row + b], 1e-5) << "t " << t << " b " << b;
+      for (int64_t j = 0; j < A; ++j) EXPECT_NEAR(logits[b * A + j], net.logits()[(row + b) * A + j], 1e-5);
+      // logp is the log-softmax of the logits at the sampled action.
+      double z = 0;
+      for (int64_t j = 0; j < A; ++j) z += std::exp(double(logits[b * A + j]));
+      EXPECT_NEAR(logp[b], logits[b * A + action[b]] - std::log(z), 1e-5);
+    }
+  }
+  for (int64_t i = 0; i < B * H; ++i) {
+    EXPECT_NEAR(h[i], net.final_h()[i], 1e-5);
+    EXPECT_NEAR(c[i], net.final_c()[i], 1e-5);
+  }
+}
+
+TEST(PolicyNetTest, FloatAgreesWithDouble) {
+  const PolicyNetConfig cfg = TinyConfig();
+  PolicyNetT<float> f(cfg);
+  PolicyNetT<double> d(cfg);
+  for (int64_t i = 0; i < f.num_params(); ++i) d.params()[i] = f.params()[i];
+  Rng rng(14);
+  Inputs in(cfg, 3, 2, rng);
+  const int64_t H = cfg.lstm_hidden;
+  std::vector<float> h0f(2 * H, 0.1f), c0f(2 * H, -0.2f);
+  std::vector<double> h0d(h0f.begin(), h0f.end()), c0d(c0f.begin(), c0f.end());
+  const ObsView obs = PackedObs(in.obs.data(), in.av.data(), cfg.image_size);
+  f.Evaluate({obs, in.starts.data(), h0f.data(), c0f.data(), in.steps, in.batch});
+  d.Evaluate({obs, in.starts.data(), h0d.data(), c0d.data(), in.steps, in.batch});
+  for (int64_t i = 0; i < in.n * cfg.n_actions; ++i) EXPECT_NEAR(f.logits()[i], d.logits()[i], 1e-5);
+  for (int64_t i = 0; i < in.n; ++i) EXPECT_NEAR(f.values()[i], d.values()[i], 1e-5);
+}
+
+TEST(PolicyNetTest, WholeNetworkGradientMatchesFiniteDifferences) {
+  const PolicyNetConfig cfg = TinyConfig();
+  PolicyNetT<double> net(cfg);
+  Rng rng(15);
+  // Move the biases off zero and scale weights up a little, so that ReLUs are neither all dead
+  // nor all alive and every tensor receives gradient.
+  for (int64_t i = 0; i < net.num_params(); ++i) net.params()[i] = net.params()[i] * 1.5 + rng.Uniform(-0.1, 0.1);
+  Inputs in(cfg, 3, 2, rng);
+  const int64_t H = cfg.lstm_hidden, A = cfg.n_actions;
+  const auto h0 = RandomVector(in.batch * H, rng), c0 = RandomVector(in.batch * H, rng);
+  const auto r_logits = RandomVector(in.n * A, rng), r_values = RandomVector(in.n, rng);
+  const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), cfg.image_size),
+                                              in.starts.data(), h0.data(), c0.data(), in.steps, in.batch};
+  auto loss = [&] {
+    net.Evaluate(seq);
+    return Dot(r_logits, net.logits()) + Dot(r_values, net.values());
+  };
+  loss();
+  net.ZeroGrad();
+  net.Backward(r_logits.data(), r_values.data());
+  const std::vector<double> analytic(net.grads(), net.grads() + net.num_params());
+  for (const auto& t : net.layout().tensors()) {
+    std::vector<int64_t> idx;
+    for (int64_t i = 0; i < t.size(); ++i) idx.push_back(t.offset + i);
+    const auto res = CheckGradient(net.params(), net.num_params(), analytic.data(), loss, idx);
+    EXPECT_TRUE(GradientMatches(t.name, res));
+    EXPECT_GT(res.nonzero, 0) << t.name << " received no gradient at all: the check would be vacuous";
+  }
+  // Backward accumulates: a second call doubles the gradient.
+  net.Backward(r_logits.data(), r_values.data());
+  for (int64_t i = 0; i < net.num_params(); ++i) ASSERT_NEAR(net.grads()[i], 2 * analytic[i], 1e-12);
+}
+
+}  // namespace
+}  // namespace qs::nn
