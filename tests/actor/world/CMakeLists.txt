@@ -1,1 +1,2 @@
-# qs_add_test(test_actor_world ...) linking qs_actor
+qs_add_test(test_actor_world treemap_test.cpp floor_plan_test.cpp objects_test.cpp generate_world_test.cpp)
+target_link_libraries(test_actor_world PRIVATE qs_actor)
