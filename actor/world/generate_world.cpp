@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <sstream>
 
 #include "actor/world/floor_plan.h"
@@ -115,7 +116,7 @@ std::string DescribeWorld(const World& w) {
   os << "world \"" << w.scenario << "\" seed " << w.seed << ": " << w.size_x << " x " << w.size_y << " x " << w.height
      << " m, " << w.rooms.size() << " rooms, " << w.doorways.size() << " doorways (" << blocked << " blocked), "
      << boxes << " boxes, " << w.targets.size() << " targets, start (" << w.start.position.x() << ", "
-     << w.start.position.y() << ", " << w.start.position.z() << ") yaw " << w.start.yaw * 180.0 / M_PI
+     << w.start.position.y() << ", " << w.start.position.z() << ") yaw " << w.start.yaw * 180.0 / std::numbers::pi
      << " deg, digest " << std::hex << WorldDigest(w);
   return os.str();
 }
