@@ -1,1 +1,12 @@
 # qs_learner: PPO (rollout batch, GAE, minibatches, losses), optimiser, checkpoints, the service.
+add_library(qs_learner STATIC
+  optim/adam.cpp
+  optim/grad_clip.cpp
+  ppo/rollout_batch.cpp
+  ppo/gae.cpp
+  ppo/minibatch.cpp
+  ppo/ppo_loss.cpp
+  ppo/ppo_config.cpp
+  ppo/ppo_updater.cpp)
+target_include_directories(qs_learner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qs_learner PUBLIC qs_common)

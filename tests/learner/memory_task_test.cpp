@@ -1,0 +1,74 @@
+// PPO + LSTM learns a task that needs memory (CueMemoryEnv: the cue is visible only on the first
+// of 4 steps and decides the rewarded action on the last), within a bounded number of updates;
+// the same network with its state zeroed before every step (a feed-forward policy) cannot get
+// past the 0.5 a memoryless policy is limited to.
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "learner/ppo/ppo_updater.h"
+#include "tests/learner/toy_rollout.h"
+
+namespace qs {
+namespace {
+
+struct Result {
+  int updates_to_solve = -1;  // first update after which the last batch's mean reward >= 0.9
+  double final_mean = 0;      // mean episode reward of the last batch
+};
+
+Result Train(bool feed_forward, int max_updates) {
+  nn::PolicyNetConfig nc;
+  nc.image_size = 36;  // blank images: the smallest the three convolutions accept
+  nc.conv1_channels = 2;
+  nc.conv2_channels = 2;
+  nc.conv3_channels = 2;
+  nc.encoder_features = 4;
+  nc.action_features = 32;
+  nc.lstm_hidden = 32;
+  nc.head_hidden = 32;
+  nc.init_seed = 3;
+  nn::PolicyNet net(nc);
+  const int envs = 16, steps = 32, seq_len = 8;  // a sequence spans two episodes: masks matter
+  PpoConfig pc;
+  pc.set_n_envs(envs);
+  pc.set_n_steps(steps);
+  pc.set_seq_len(seq_len);
+  pc.set_minibatch_size(128);
+  pc.set_n_epochs(4);
+  pc.set_learning_rate(2e-3f);
+  pc.set_gamma(0.9f);
+  pc.set_seed(4);
+  PpoUpdater updater(pc, &net);
+  testing::CueMemoryEnv env(envs, 4, 5);
+  testing::ToyActor actor(envs, nc.lstm_hidden);
+  Rng rng(6);
+  RolloutBatch batch;
+  batch.Allocate(envs, steps, seq_len, nc.image_size, 9, nc.lstm_hidden);
+  Result r;
+  for (int u = 0; u < max_updates; ++u) {
+    const std::vector<float> rewards = testing::CollectRollout(net, env, actor, rng, feed_forward, &batch);
+    r.final_mean = std::accumulate(rewards.begin(), rewards.end(), 0.0) / rewards.size();
+    if (r.final_mean >= 0.9 && r.updates_to_solve < 0) {
+      r.updates_to_solve = u;
+      break;
+    }
+    const UpdateStats s = updater.Update(batch);
+    EXPECT_FALSE(s.skipped) << s.skip_reason;
+  }
+  return r;
+}
+
+TEST(MemoryTaskTest, LstmPolicySolvesWhatAFeedForwardPolicyCannot) {
+  constexpr int kMaxUpdates = 150;
+  const Result lstm = Train(false, kMaxUpdates);
+  EXPECT_GE(lstm.updates_to_solve, 0) << "PPO+LSTM did not reach 0.9 mean reward in " << kMaxUpdates
+                                      << " updates (last batch " << lstm.final_mean << ")";
+  std::printf("[ info ] LSTM solved the cue task after %d updates\n", lstm.updates_to_solve);
+  const Result ff = Train(true, std::max(lstm.updates_to_solve, 20) + 20);
+  EXPECT_LT(ff.updates_to_solve, 0);
+  EXPECT_LT(ff.final_mean, 0.7) << "a memoryless policy should be stuck near 0.5";
+}
+
+}  // namespace
+}  // namespace qs
