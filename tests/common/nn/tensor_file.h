@@ -12,6 +12,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace qs::nn::testing {
@@ -87,7 +88,10 @@ class TensorFileWriter {
     else if constexpr (std::is_same_v<T, uint8_t>) t.dtype = 1;
     else if constexpr (std::is_same_v<T, int32_t>) t.dtype = 2;
     else if constexpr (std::is_same_v<T, double>) t.dtype = 3;
-    else t.dtype = 4, static_assert(std::is_same_v<T, int64_t>);
+    else {
+      static_assert(std::is_same_v<T, int64_t>, "unsupported tensor type");
+      t.dtype = 4;
+    }
     t.bytes.assign(reinterpret_cast<const char*>(data), reinterpret_cast<const char*>(data) + t.numel() * sizeof(T));
     tensors_.emplace_back(name, std::move(t));
   }

@@ -1,0 +1,27 @@
+// Writes the reduced-width PolicyNet the golden test uses (config and our initial parameters) for
+// tests/reference/torch_reference.py, which builds the same network in PyTorch from it.
+//   qs_export_reference_weights OUT.bin
+// See docs/network.md, "Regenerating the golden file".
+#include <cstdio>
+#include <vector>
+
+#include "common/nn/policy_net.h"
+#include "tests/common/nn/tensor_file.h"
+#include "tests/reference/reference_config.h"
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: %s OUT.bin\n", argv[0]);
+    return 2;
+  }
+  const qs::nn::PolicyNetConfig cfg = qs::testing::ReferenceConfig();
+  qs::nn::PolicyNet net(cfg);
+  const std::vector<int64_t> c = qs::testing::ConfigVector(cfg);
+  qs::nn::testing::TensorFileWriter w;
+  w.Add<int64_t>("config", {static_cast<int64_t>(c.size())}, c.data());
+  w.Add<float>("params", {net.num_params()}, net.params());
+  w.Write(argv[1]);
+  std::printf("wrote %lld parameters, layout hash %016llx, to %s\n", static_cast<long long>(net.num_params()),
+              static_cast<unsigned long long>(net.layout().Hash()), argv[1]);
+  return 0;
+}
