@@ -78,13 +78,6 @@ BeliefMap::BeliefMap(const World& world, const BeliefConfig& cfg) {
   total_entropy_ = num_observable_;
 }
 
-int BeliefMap::CellAt(float x, float y) const {
-  if (!(x >= 0.0f && y >= 0.0f)) return -1;
-  const int i = static_cast<int>(x / cell_), j = static_cast<int>(y / cell_);
-  if (i >= nx_ || j >= ny_) return -1;
-  return j * nx_ + i;
-}
-
 double BeliefMap::Update(const std::vector<CellObservation>& observations) {
   double gain = 0;
   for (const CellObservation& o : observations) {

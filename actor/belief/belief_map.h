@@ -44,8 +44,14 @@ class BeliefMap {
   // H_mu: mean entropy over observable cells (0 if there are none).
   double mean_entropy() const { return num_observable_ ? total_entropy_ / num_observable_ : 0.0; }
 
-  // Cell containing floor point (x, y), or -1 outside the floor.
-  int CellAt(float x, float y) const;
+  // Cell containing floor point (x, y), or -1 outside the floor (NaN included). Inline: the
+  // sensor calls it for every floor pixel.
+  int CellAt(float x, float y) const {
+    if (!(x >= 0.0f && y >= 0.0f)) return -1;
+    const int i = static_cast<int>(x / cell_), j = static_cast<int>(y / cell_);
+    if (i >= nx_ || j >= ny_) return -1;
+    return j * nx_ + i;
+  }
 
   // Bayesian update (Eq. 2.3, 2.4) of each observed cell; returns the mutual information of the
   // observation, entropy before minus after (Eq. 2.5), in bits. Each cell must appear at most once

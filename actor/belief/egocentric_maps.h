@@ -6,13 +6,20 @@
 //         margin), so the whole floor is inside the map at any pose and any heading.
 // Both are size_px x size_px (84), entropy in bits scaled to 0..255. Outside the floor the maps
 // hold 0: there is nothing to learn there (see docs/decisions.md). The global map is area-averaged
-// to its scale before rotation, so small unexplored regions are not aliased away.
+// by an integer factor (4 for the defaults) before rotation, so small unexplored regions are not
+// aliased away.
+//
+// Resampling is bilinear with a zero border: exactly cv::warpAffine's INTER_LINEAR with
+// BORDER_CONSTANT 0 and WARP_INVERSE_MAP (the tests compare against it), written out because
+// warpAffine rebuilds its remap tables on every call and costs 20-25 us per 84x84 map here, a
+// fifth of a depth render (docs/benchmarks.md).
 // Not thread-safe (scratch buffers); one per env.
 #pragma once
 
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <vector>
 
 #include "actor/belief/belief_map.h"
 #include "actor/world/world.h"
@@ -39,10 +46,17 @@ class EgocentricMaps {
   int size_;
   float local_extent_, global_extent_;
   float cell_;
-  cv::Size global_src_size_;
-  cv::Mat global_src_;  // entropy area-averaged to the global map's scale
+  int global_factor_ = 1;           // cells per side averaged into one global source sample
+  std::vector<float> global_src_;   // entropy area-averaged by global_factor_
+  std::vector<float> padded_;       // WarpBilinear's scratch
 };
 
 void ValidateMaps(const MapConfig& cfg);
+
+// Bilinear resampling of a float image src (sw x sh, row-major) through the inverse affine map m
+// (output pixel -> source coordinates, pixel centres at integers), zero outside, scaled by scale
+// and rounded into uint8 (saturating): size x size pixels into out. padded is scratch space.
+void WarpBilinear(const float* src, int sw, int sh, const cv::Matx23d& m, int size, float scale, uint8_t* out,
+                  std::vector<float>* padded);
 
 }  // namespace qs

@@ -90,6 +90,7 @@ void SearchEnv::Sense() {
   if (!same) {
     camera_.Render(*scene_, pose_, depth_.data());
     rendered_pose_ = pose_;
+    ++renders_;
   }
   sensor_->Observe(depth_.data(), pose_, *belief_, rng_, &cells_);
 }

@@ -79,6 +79,8 @@ class SearchEnv {
   // Full-resolution z-depth of the latest render, camera width x height.
   const std::vector<float>& depth() const { return depth_; }
   int step_count() const { return step_; }
+  // Depth images rendered since construction (steps that do not move reuse the last image).
+  int64_t renders() const { return renders_; }
   bool done() const { return done_; }
   double alpha() const { return alpha_; }  // A / n_o
   const EnvConfig& config() const { return env_; }
@@ -101,6 +103,7 @@ class SearchEnv {
   Pose pose_;
   std::optional<Pose> rendered_pose_;  // pose depth_ was rendered at
   int step_ = 0;
+  int64_t renders_ = 0;
   bool done_ = true;
   double alpha_ = 0.0;
   std::vector<float> depth_;

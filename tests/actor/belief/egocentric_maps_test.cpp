@@ -5,6 +5,10 @@
 #include <cmath>
 #include <numbers>
 
+#include <opencv2/imgproc.hpp>
+
+#include "common/random.h"
+
 #include "tests/actor/test_world_builder.h"
 
 namespace qs {
@@ -119,6 +123,51 @@ TEST(EgocentricMapsTest, OutsideTheFloorIsZeroAndGlobalAlwaysShowsTheWholeFloor)
       ASSERT_EQ(g.global[k * 84], 0);
       ASSERT_EQ(g.global[k * 84 + 83], 0);
     }
+  }
+}
+
+}  // namespace
+}  // namespace qs
+
+namespace qs {
+namespace {
+
+TEST(EgocentricMapsTest, WarpMatchesOpenCvWarpAffine) {
+  // Two references: exact bilinear interpolation in double with a zero border (within rounding,
+  // 1 LSB), and cv::warpAffine with INTER_LINEAR, BORDER_CONSTANT 0, WARP_INVERSE_MAP, which
+  // samples at 1/32 pixel, so on a noise image with neighbour steps up to 255 it differs by up
+  // to 255/64 + rounding; the comparison with it pins down the conventions (pixel centres,
+  // border, direction of the map).
+  Rng rng(12);
+  cv::Mat src(100, 100, CV_32F);
+  for (int j = 0; j < 100; ++j)
+    for (int i = 0; i < 100; ++i) src.at<float>(j, i) = static_cast<float>(rng.Uniform());
+  std::vector<uint8_t> ours(84 * 84);
+  std::vector<float> scratch;
+  for (int trial = 0; trial < 20; ++trial) {
+    Pose p;
+    p.position = {static_cast<float>(rng.Uniform(-1, 11)), static_cast<float>(rng.Uniform(-1, 11)), 1.0f};
+    p.yaw = static_cast<float>(rng.Uniform(0, 6.28));
+    const float extent = trial % 2 ? 5.0f : 30.0f;
+    const cv::Matx23d m = EgocentricMaps::PixelToGrid(p, extent, 84, 10.0, 10.0);
+    WarpBilinear(src.ptr<float>(), 100, 100, m, 84, 255.0f, ours.data(), &scratch);
+    cv::Mat ref;
+    cv::warpAffine(src, ref, m, cv::Size(84, 84), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, 0);
+    auto at = [&](int i, int j) { return i >= 0 && j >= 0 && i < 100 && j < 100 ? src.at<float>(j, i) : 0.0; };
+    int worst_exact = 0, worst_cv = 0;
+    for (int v = 0; v < 84; ++v)
+      for (int u = 0; u < 84; ++u) {
+        const double x = m(0, 0) * u + m(0, 1) * v + m(0, 2), y = m(1, 0) * u + m(1, 1) * v + m(1, 2);
+        const int i = static_cast<int>(std::floor(x)), j = static_cast<int>(std::floor(y));
+        const double wx = x - i, wy = y - j;
+        const double exact = (1 - wy) * ((1 - wx) * at(i, j) + wx * at(i + 1, j)) + wy * ((1 - wx) * at(i, j + 1) + wx * at(i + 1, j + 1));
+        const int e = static_cast<int>(std::lround(exact * 255.0));
+        const int r = static_cast<int>(std::lround(std::clamp(ref.at<float>(v, u), 0.0f, 1.0f) * 255.0f));
+        worst_exact = std::max(worst_exact, std::abs(e - ours[v * 84 + u]));
+        worst_cv = std::max(worst_cv, std::abs(r - ours[v * 84 + u]));
+      }
+    EXPECT_LE(worst_exact, 1) << "trial " << trial;
+    EXPECT_LE(worst_cv, 6) << "trial " << trial;
   }
 }
 
