@@ -1,0 +1,36 @@
+// Pictures of worlds, depth frames, entropy maps and trajectories (OpenCV), shared by qs-render,
+// qs-eval's videos and qs-replay. Images are BGR cv::Mat; top-down views have north up (+y at
+// the top), scale px_per_m.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+#include "actor/belief/belief_map.h"
+#include "actor/world/world.h"
+
+namespace qs {
+
+// Top-down plan: floor, walls (black), doorway blockers (bottom: dark red, top: orange outline),
+// boxes (grey), targets (red), start pose (green arrow).
+cv::Mat DrawWorldTopDown(const World& world, double px_per_m);
+
+// The belief's per-cell entropy (light = 1 bit, dark = 0, as in the thesis's figures),
+// unobservable cells hatched blue, optionally with the world's solids outlined.
+cv::Mat DrawEntropyTopDown(const World& world, const BeliefMap& belief, double px_per_m);
+
+// Trajectory over a top-down image: a polyline coloured from light (early) to dark (late), and
+// the final pose as an arrow.
+void DrawTrajectory(const std::vector<Pose>& poses, double px_per_m, double world_height_m, cv::Mat* image);
+
+// A z-depth frame (metres) as a colour image, near = bright, saturating at depth_max.
+cv::Mat DrawDepth(const float* depth, int width, int height, float depth_max);
+
+// A uint8 single-channel observation image (size x size) scaled up by factor, as BGR.
+cv::Mat DrawObservationImage(const uint8_t* data, int size, int factor);
+
+// Writes a PNG, creating parent folders; IoError naming the path if it cannot be written.
+void WritePng(const std::string& path, const cv::Mat& image);
+
+}  // namespace qs

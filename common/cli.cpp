@@ -1,0 +1,143 @@
+#include "common/cli.h"
+
+#include <cerrno>
+#include <cstdlib>
+#include <sstream>
+
+#include "common/config.h"
+#include "common/error.h"
+
+namespace qs {
+
+CommandLine::CommandLine(std::string program, std::string summary)
+    : program_(std::move(program)), summary_(std::move(summary)) {}
+
+void CommandLine::AddFlag(const std::string& name, const std::string& metavar, const std::string& help,
+                          const std::string& default_value) {
+  order_.push_back(name);
+  flags_[name] = Flag{metavar, help, default_value, false, false};
+}
+
+void CommandLine::AddRepeated(const std::string& name, const std::string& metavar, const std::string& help) {
+  order_.push_back(name);
+  flags_[name] = Flag{metavar, help, "", true, false};
+}
+
+void CommandLine::AddSwitch(const std::string& name, const std::string& help) {
+  order_.push_back(name);
+  flags_[name] = Flag{"", help, "", false, true};
+}
+
+void CommandLine::AddRunConfigFlags() {
+  AddFlag("--config", "FILE", "run preset, protobuf text format (deploy/configs/*.pbtxt)");
+  AddRepeated("--set", "KEY=VALUE", "override one config field, e.g. --set env.belief.l_emp=-1.5 (repeatable)");
+}
+
+void CommandLine::Parse(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      help_ = true;
+      continue;
+    }
+    if (arg.rfind("--", 0) != 0) {
+      positional_.push_back(arg);
+      continue;
+    }
+    std::string value;
+    bool inline_value = false;
+    if (const auto eq = arg.find('='); eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      inline_value = true;
+    }
+    const auto it = flags_.find(arg);
+    if (it == flags_.end()) throw ConfigError(arg + ": unknown flag (see " + program_ + " --help)");
+    const Flag& flag = it->second;
+    if (flag.is_switch) {
+      if (inline_value) throw ConfigError(arg + ": takes no value");
+      values_[arg] = {"true"};
+      continue;
+    }
+    if (!inline_value) {
+      if (i + 1 >= argc) throw ConfigError(arg + ": missing value " + flag.metavar);
+      value = argv[++i];
+    }
+    auto& v = values_[arg];
+    if (!flag.repeated && !v.empty()) throw ConfigError(arg + ": given more than once");
+    v.push_back(value);
+  }
+}
+
+std::string CommandLine::Usage() const {
+  std::ostringstream os;
+  os << "usage: " << program_ << " [flags]\n" << summary_ << "\n\nflags:\n";
+  for (const auto& name : order_) {
+    const Flag& f = flags_.at(name);
+    std::string left = "  " + name + (f.metavar.empty() ? "" : " " + f.metavar);
+    if (left.size() < 28) left.resize(28, ' ');
+    os << left << " " << f.help;
+    if (!f.default_value.empty()) os << " (default " << f.default_value << ")";
+    os << "\n";
+  }
+  os << "  --help                       this text\n";
+  return os.str();
+}
+
+bool CommandLine::Has(const std::string& name) const {
+  const auto it = values_.find(name);
+  return (it != values_.end() && !it->second.empty()) || !flags_.at(name).default_value.empty();
+}
+
+std::string CommandLine::Get(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it != values_.end() && !it->second.empty()) return it->second.back();
+  return flags_.at(name).default_value;
+}
+
+const std::vector<std::string>& CommandLine::GetAll(const std::string& name) const {
+  static const std::vector<std::string> kEmpty;
+  const auto it = values_.find(name);
+  return it == values_.end() ? kEmpty : it->second;
+}
+
+int CommandLine::GetInt(const std::string& name) const {
+  const std::string s = Get(name);
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno == ERANGE || v < INT32_MIN || v > INT32_MAX) {
+    throw ConfigError(name + " " + s + ": expected an integer");
+  }
+  return static_cast<int>(v);
+}
+
+uint64_t CommandLine::GetU64(const std::string& name) const {
+  const std::string s = Get(name);
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+  if (s.empty() || s[0] == '-' || *end != '\0' || errno == ERANGE) {
+    throw ConfigError(name + " " + s + ": expected a non-negative integer");
+  }
+  return v;
+}
+
+double CommandLine::GetDouble(const std::string& name) const {
+  const std::string s = Get(name);
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0') throw ConfigError(name + " " + s + ": expected a number");
+  return v;
+}
+
+bool CommandLine::GetSwitch(const std::string& name) const { return values_.count(name) > 0; }
+
+RunConfig CommandLine::LoadRunConfig() const {
+  RunConfig cfg;
+  if (!GetAll("--config").empty()) LoadConfigFile(Get("--config"), &cfg);
+  ApplyOverrides(GetAll("--set"), &cfg);
+  return cfg;
+}
+
+}  // namespace qs

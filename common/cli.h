@@ -1,0 +1,65 @@
+// Command-line parsing shared by every binary: declared flags only, one-line errors.
+//
+//   CommandLine cli("qs-render", "writes pictures of generated worlds");
+//   cli.AddFlag("--seed", "S", "world seed", "1");
+//   cli.AddRunConfigFlags();            // --config FILE, --set key.path=value (repeatable)
+//   cli.Parse(argc, argv);              // ConfigError "--seedd: unknown flag (see --help)"
+//   if (cli.help()) { std::cout << cli.Usage(); return 0; }
+//   const uint64_t seed = cli.GetU64("--seed");
+//   RunConfig cfg = cli.LoadRunConfig(); // preset file (if any) + overrides, in order
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "proto/config.pb.h"
+
+namespace qs {
+
+class CommandLine {
+ public:
+  CommandLine(std::string program, std::string summary);
+
+  // A flag taking a value; default_value empty means "not set unless given".
+  void AddFlag(const std::string& name, const std::string& metavar, const std::string& help,
+               const std::string& default_value = "");
+  // A flag that may be given several times (collects values in order).
+  void AddRepeated(const std::string& name, const std::string& metavar, const std::string& help);
+  // A boolean switch.
+  void AddSwitch(const std::string& name, const std::string& help);
+  void AddRunConfigFlags();
+
+  // ConfigError for an unknown flag, a missing value or a repeated single flag. Arguments not
+  // starting with "--" are positional.
+  void Parse(int argc, char** argv);
+
+  bool help() const { return help_; }
+  std::string Usage() const;
+  bool Has(const std::string& name) const;
+  std::string Get(const std::string& name) const;
+  const std::vector<std::string>& GetAll(const std::string& name) const;
+  int GetInt(const std::string& name) const;           // ConfigError naming the flag if not an int
+  uint64_t GetU64(const std::string& name) const;
+  double GetDouble(const std::string& name) const;
+  bool GetSwitch(const std::string& name) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+  // --config FILE (or a default-constructed RunConfig) with every --set applied in order.
+  RunConfig LoadRunConfig() const;
+
+ private:
+  struct Flag {
+    std::string metavar, help, default_value;
+    bool repeated = false, is_switch = false;
+  };
+  std::string program_, summary_;
+  std::vector<std::string> order_;
+  std::map<std::string, Flag> flags_;
+  std::map<std::string, std::vector<std::string>> values_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+}  // namespace qs
