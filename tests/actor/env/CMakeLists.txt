@@ -1,2 +1,2 @@
-qs_add_test(test_actor_env search_env_test.cpp)
+qs_add_test(test_actor_env search_env_test.cpp configs_test.cpp)
 target_link_libraries(test_actor_env PRIVATE qs_actor)
