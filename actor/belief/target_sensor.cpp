@@ -53,9 +53,22 @@ void TargetSensor::Observe(const float* depth, const Pose& pose, const BeliefMap
     const float dz = f.forward.z() - yv_[v] * f.up.z();
     if (dz >= 0.0f) continue;
     const float y2 = 1.0f + yv_[v] * yv_[v];
+    // A floor point of this row has z-depth of at least zlo = (oz - tol) / |dz|, so a pixel can
+    // only pass the range test where zlo^2 (y2 + xu^2) < d_max^2: a contiguous run of columns
+    // around the centre, computed here so the loop below skips the rest (exactly the same
+    // pixels pass; this only avoids testing ones that cannot).
+    int u_lo = 0, u_hi = w;
+    const float zlo = (oz - ground_tolerance_) / -dz;
+    if (zlo > 0.0f) {
+      const float xmax2 = dmax2 / (zlo * zlo) - y2;
+      if (xmax2 <= 0.0f) continue;
+      const float half = f.fx * std::sqrt(xmax2) * 1.001f + 1.0f;  // slack for rounding
+      u_lo = std::max(0, static_cast<int>(std::floor(f.cx - half - 0.5f)));
+      u_hi = std::min(w, static_cast<int>(std::ceil(f.cx + half - 0.5f)) + 1);
+    }
     const Eigen::Vector3f row = f.forward - yv_[v] * f.up;
     const float* drow = depth + v * w;
-    for (int u = 0; u < w; ++u) {
+    for (int u = u_lo; u < u_hi; ++u) {
       const float z = drow[u];
       const float pz = oz + z * dz;
       if (!(std::abs(pz) <= ground_tolerance_)) continue;

@@ -86,6 +86,49 @@ TEST(TargetSensorTest, GroundProjectionMatchesAnalyticRays) {
   }
 }
 
+// The sensor only tests the columns of each row that can pass the range test. A brute-force
+// loop over every pixel with the same per-pixel criteria must find exactly the same cells.
+TEST(TargetSensorTest, ColumnCullingKeepsExactlyTheSamePixels) {
+  World w = EmptyRoom();
+  w.solids.push_back(MakeSolid(SolidKind::kBox, {3.0f, 3.0f, 0.4f}, {0.5f, 0.3f, 0.4f}, 0.4f));
+  w.solids.push_back(MakeSolid(SolidKind::kBox, {7.0f, 6.0f, 1.0f}, {0.4f, 0.8f, 1.0f}, -1.1f));
+  EmbreeScene scene(w);
+  DepthCamera cam{CameraConfig()};
+  BeliefConfig cfg;
+  BeliefMap b(w, cfg);
+  TargetSensor sensor(cam, cfg);
+  sensor.SetWorld(w, b);
+  Rng rng(9);
+  std::vector<float> depth(cam.num_pixels());
+  std::vector<CellObservation> obs;
+  for (int trial = 0; trial < 60; ++trial) {
+    Pose p;
+    p.position = {static_cast<float>(rng.Uniform(0.3, 9.7)), static_cast<float>(rng.Uniform(0.3, 9.7)),
+                  static_cast<float>(rng.Uniform(0.15, 2.85))};
+    p.yaw = static_cast<float>(rng.Uniform(0, 2 * kPi));
+    cam.Render(scene, p, depth.data());
+    sensor.Observe(depth.data(), p, b, rng, &obs);
+    std::set<int> got;
+    for (const auto& o : obs) got.insert(o.cell);
+    const auto f = cam.FrameAt(p);
+    const float dmax = MaxSensingRange(p.position.z(), 0.1f, 168, 168, kPi / 2, kPi / 2);
+    std::set<int> ref;
+    for (int v = 0; v < 168; ++v) {
+      for (int u = 0; u < 168; ++u) {
+        const float xu = (u + 0.5f - f.cx) / f.fx, yv = (v + 0.5f - f.cy) / f.fy;
+        const float dz = f.forward.z() - yv * f.up.z();
+        const float z = depth[v * 168 + u];
+        if (dz >= 0.0f || !(std::abs(p.position.z() + z * dz) <= 0.05f)) continue;
+        if (z * z * (1.0f + yv * yv + xu * xu) >= dmax * dmax) continue;
+        const Eigen::Vector3f row = f.forward - yv * f.up;
+        const int c = b.CellAt(p.position.x() + z * (row.x() + xu * f.right.x()), p.position.y() + z * (row.y() + xu * f.right.y()));
+        if (c >= 0 && b.observable(c)) ref.insert(c);
+      }
+    }
+    EXPECT_EQ(got, ref) << "trial " << trial;
+  }
+}
+
 TEST(TargetSensorTest, OccludedAndCoveredCellsAreNotSeen) {
   World w = EmptyRoom();
   // A tall box 1.5 m in front of the drone hides the floor behind it.
