@@ -1,3 +1,5 @@
 qs_add_test(test_common_config config_test.cpp random_test.cpp)
 target_link_libraries(test_common_config PRIVATE qs_common)
+qs_add_test(test_common_stats stats_test.cpp)
+target_link_libraries(test_common_stats PRIVATE qs_common)
 add_subdirectory(nn)
