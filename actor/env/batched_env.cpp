@@ -15,6 +15,7 @@ BatchedEnv::BatchedEnv(const ScenarioConfig& scenario, const EnvConfig& env, int
   seeds_.assign(num_envs, 0);
   episodes_.assign(num_envs, 0);
   results_.resize(num_envs);
+  final_obs_.resize(num_envs);
 }
 
 uint64_t BatchedEnv::SeedFor(int k, int episode) const {
@@ -40,6 +41,7 @@ const std::vector<StepResult>& BatchedEnv::Step(const std::vector<int>& actions)
   pool_.ParallelFor(size(), [&](int k) {
     StepResult r = envs_[k]->Step(actions[k]);
     if (r.terminated || r.truncated) {
+      final_obs_[k] = *r.observation;
       seeds_[k] = SeedFor(k, episodes_[k]++);
       r.observation = &envs_[k]->Reset(seeds_[k]);
     }

@@ -4,7 +4,8 @@
 // When an episode ends (terminated or truncated), that env is reset at once to the next seed of
 // its sequence: results[k] keeps the final step's reward, flags and info (EnvPool / Gym vector-env
 // convention) while results[k].observation is already the first observation of the new episode;
-// Episode seeds: env k's j-th episode uses
+// final_observation(k) keeps the last observation of the episode that ended (a learner bootstraps
+// truncated episodes from its value). Episode seeds: env k's j-th episode uses
 // seed_base + k + j * K, so no two envs (and, given disjoint bases, no two actors) play the same
 // world. Not thread-safe itself; the envs are stepped in parallel inside.
 #pragma once
@@ -31,6 +32,9 @@ class BatchedEnv {
   SearchEnv& env(int k) { return *envs_[k]; }
   const SearchEnv& env(int k) const { return *envs_[k]; }
   uint64_t current_seed(int k) const { return seeds_[k]; }
+  // The last observation of env k's most recently finished episode (valid after a Step whose
+  // result for k was terminated or truncated, until k's next episode ends).
+  const Observation& final_observation(int k) const { return final_obs_[k]; }
   int episodes_started(int k) const { return episodes_[k]; }
 
  private:
@@ -40,6 +44,7 @@ class BatchedEnv {
   std::vector<uint64_t> seeds_;
   std::vector<int> episodes_;
   std::vector<StepResult> results_;
+  std::vector<Observation> final_obs_;
   uint64_t seed_base_;
   ThreadPool pool_;
 };

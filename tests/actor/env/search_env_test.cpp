@@ -235,6 +235,11 @@ TEST(BatchedEnvTest, StepsInParallelAndResetsFinishedEpisodes) {
     EXPECT_EQ(rs[1].reward, r.reward);
     for (int k = 0; k < 3; ++k) EXPECT_EQ(rs[k].truncated, t == 3);
     if (t < 3) EXPECT_EQ(rs[1].observation->depth, r.observation->depth);
+    if (t == 3) {
+      // The episode's last observation survives the reset.
+      EXPECT_EQ(batch.final_observation(1).depth, r.observation->depth);
+      EXPECT_EQ(batch.final_observation(1).action_vector, r.observation->action_vector);
+    }
   }
   // All three were reset to their second seeds: seed_base + k + 1 * K.
   for (int k = 0; k < 3; ++k) {
