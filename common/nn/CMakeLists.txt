@@ -1,6 +1,7 @@
 # Policy network: layers with forward/backward, PolicyNet, flat parameter store (DESIGN.md §3).
 target_sources(qs_common PRIVATE
   tensor.cpp
+  gemm.cpp
   param_layout.cpp
   init.cpp
   linear.cpp

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "common/nn/gemm.h"
 #include "common/nn/tensor.h"
 
 namespace qs::nn {
@@ -54,12 +55,13 @@ void Col2Im(const Conv2dShape& s, int64_t first, int64_t count, const T* dcol, T
   }
 }
 
-// Runs body(chunk_index, thread_index) over all chunks: in parallel when there are several chunks,
-// on the calling thread (so that Eigen may thread its GEMM) when there is one.
+// Runs body(chunk_index, thread_index) over all chunks: in parallel when there are several chunks
+// and enough work (multiply-adds) to pay for waking a thread; otherwise on the calling thread,
+// whose GEMMs Gemm() may then split.
 template <typename Body>
-int ForChunks(int64_t chunks, Body&& body) {
-  if (chunks <= 1) {
-    if (chunks == 1) body(0, 0);
+int ForChunks(int64_t chunks, double work, Body&& body) {
+  if (chunks <= 1 || work < 2 * kParallelWork || omp_in_parallel()) {
+    for (int64_t c = 0; c < chunks; ++c) body(c, 0);
     return 1;
   }
   const int threads = static_cast<int>(std::min<int64_t>(omp_get_max_threads(), chunks));
@@ -81,13 +83,14 @@ void Conv2dForward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_st
   const int64_t pix = s.out_h() * s.out_w(), P = s.patch();
   const auto W = Mat(w, s.out_c, P);                 // [OC, P]
   const auto B = Row(b, s.out_c);                    // [OC]
-  ForChunks(chunks, [&](int64_t c, int) {
+  const double work = static_cast<double>(n) * pix * P * s.out_c;
+  ForChunks(chunks, work, [&](int64_t c, int) {
     thread_local std::vector<T> col_buf;
     const int64_t first = c * spc, count = std::min(spc, n - first), rows = count * pix;
     T* col = Reserve(col_buf, rows * P);             // [count * OH * OW, P]
     Im2Col(s, first, count, in, in_stride, in_scale, col);
     auto Y = Mat(out + first * pix * s.out_c, rows, s.out_c);  // [count * OH * OW, OC]
-    Y.noalias() = Mat(static_cast<const T*>(col), rows, P) * W.transpose();
+    Gemm(Y, Mat(static_cast<const T*>(col), rows, P), W.transpose(), false);
     Y.rowwise() += B;
   });
 }
@@ -101,18 +104,19 @@ void Conv2dBackward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_s
   const int max_threads = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(omp_get_max_threads(), chunks)));
   // Per-thread partial sums: dw [OC, P] then db [OC], for each thread.
   std::vector<T> partial(static_cast<size_t>(max_threads * (OC * P + OC)), T(0));
-  const int used = ForChunks(chunks, [&](int64_t c, int tid) {
+  const double work = static_cast<double>(n) * pix * P * OC * (din ? 2 : 1);
+  const int used = ForChunks(chunks, work, [&](int64_t c, int tid) {
     thread_local std::vector<T> col_buf, dcol_buf;
     const int64_t first = c * spc, count = std::min(spc, n - first), rows = count * pix;
     T* col = Reserve(col_buf, rows * P);             // [count * OH * OW, P]
     Im2Col(s, first, count, in, in_stride, in_scale, col);
     const auto dY = Mat(dout + first * pix * OC, rows, OC);  // [count * OH * OW, OC]
     T* pdw = partial.data() + tid * (OC * P + OC);
-    Mat(pdw, OC, P).noalias() += dY.transpose() * Mat(static_cast<const T*>(col), rows, P);
+    Gemm(Mat(pdw, OC, P), dY.transpose(), Mat(static_cast<const T*>(col), rows, P), true);
     Row(pdw + OC * P, OC) += dY.colwise().sum();
     if (din) {
       T* dcol = Reserve(dcol_buf, rows * P);         // [count * OH * OW, P]
-      Mat(dcol, rows, P).noalias() = dY * W;
+      Gemm(Mat(dcol, rows, P), dY, W, false);
       Col2Im(s, first, count, static_cast<const T*>(dcol), din, in_stride);
     }
   });

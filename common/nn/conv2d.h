@@ -9,7 +9,7 @@
 // Work is split into chunks of whole samples whose im2col buffer (about kColChunkBytes) stays in
 // cache; chunks run in parallel on OpenMP threads, each with its own scratch and, in the backward,
 // its own weight-gradient accumulator that is summed in thread order afterwards (deterministic for
-// a given thread count). A single chunk runs on the calling thread and lets Eigen thread the GEMM.
+// a given thread count). A single chunk runs on the calling thread, its GEMM split by Gemm().
 // The backward recomputes im2col from the input instead of keeping it from the forward: a few
 // percent of the time, and it cuts the minibatch's activation memory by three quarters.
 #pragma once

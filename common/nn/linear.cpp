@@ -1,5 +1,6 @@
 #include "common/nn/linear.h"
 
+#include "common/nn/gemm.h"
 #include "common/nn/tensor.h"
 
 namespace qs::nn {
@@ -7,15 +8,15 @@ namespace qs::nn {
 template <typename T>
 void LinearForward(const LinearShape& s, int64_t n, const T* x, const T* w, const T* b, T* y) {
   auto Y = Mat(y, n, s.out);                          // [N, out]
-  Y.noalias() = Mat(x, n, s.in) * Mat(w, s.out, s.in).transpose();
+  Gemm(Y, Mat(x, n, s.in), Mat(w, s.out, s.in).transpose(), false);
   Y.rowwise() += Row(b, s.out);
 }
 
 template <typename T>
 void LinearBackward(const LinearShape& s, int64_t n, const T* x, const T* w, const T* dy, T* dx, T* dw, T* db) {
   const auto dY = Mat(dy, n, s.out);                  // [N, out]
-  if (dx) Mat(dx, n, s.in).noalias() += dY * Mat(w, s.out, s.in);
-  Mat(dw, s.out, s.in).noalias() += dY.transpose() * Mat(x, n, s.in);
+  if (dx) Gemm(Mat(dx, n, s.in), dY, Mat(w, s.out, s.in), true);
+  Gemm(Mat(dw, s.out, s.in), dY.transpose(), Mat(x, n, s.in), true);
   Row(db, s.out) += dY.colwise().sum();
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/nn/gemm.h"
 #include "common/nn/tensor.h"
 
 namespace qs::nn {
@@ -21,7 +22,7 @@ void LstmForward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, c
   const int64_t H = s.hidden, G = 4 * H, N = steps * batch;
   // All input projections at once: gates [N, 4H] = x · W_ihᵀ + b_ih + b_hh.
   auto gates = Mat(k.gates, N, G);
-  gates.noalias() = Mat(x, N, s.in) * Mat(w_ih, G, s.in).transpose();
+  Gemm(gates, Mat(x, N, s.in), Mat(w_ih, G, s.in).transpose(), false);
   gates.rowwise() += Row(b_ih, G) + Row(b_hh, G);
   const auto Whh = Mat(w_hh, G, H);                                  // [4H, H]
   for (int64_t t = 0; t < steps; ++t) {
@@ -37,7 +38,7 @@ void LstmForward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, c
       }
     }
     T* g = k.gates + t * batch * G;                                  // [B, 4H]
-    Mat(g, batch, G).noalias() += Mat(static_cast<const T*>(hp), batch, H) * Whh.transpose();
+    Gemm(Mat(g, batch, G), Mat(static_cast<const T*>(hp), batch, H), Whh.transpose(), true);
     T* c = k.c + t * batch * H;
     T* h = k.h + t * batch * H;
     for (int64_t b = 0; b < batch; ++b) {
@@ -87,7 +88,7 @@ void LstmBackward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, 
         dc_next[b * H + j] = keep * dct * f;
       }
     }
-    Mat(dhp.data(), batch, H).noalias() = Mat(static_cast<const T*>(dg), batch, G) * Whh;
+    Gemm(Mat(dhp.data(), batch, H), Mat(static_cast<const T*>(dg), batch, G), Whh, false);
     for (int64_t b = 0; b < batch; ++b) {
       const T keep = starts[t * batch + b] ? T(0) : T(1);
       for (int64_t j = 0; j < H; ++j) dh_next[b * H + j] = keep * dhp[b * H + j];
@@ -96,12 +97,12 @@ void LstmBackward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, 
   if (dh0) Row(dh0, batch * H) += Row(dh_next.data(), batch * H);
   if (dc0) Row(dc0, batch * H) += Row(dc_next.data(), batch * H);
   const auto dG = Mat(static_cast<const T*>(dgates), N, G);         // [N, 4H]
-  Mat(dw_hh, G, H).noalias() += dG.transpose() * Mat(static_cast<const T*>(k.hp), N, H);
-  Mat(dw_ih, G, s.in).noalias() += dG.transpose() * Mat(x, N, s.in);
+  Gemm(Mat(dw_hh, G, H), dG.transpose(), Mat(static_cast<const T*>(k.hp), N, H), true);
+  Gemm(Mat(dw_ih, G, s.in), dG.transpose(), Mat(x, N, s.in), true);
   const RowVec<T> dbias = dG.colwise().sum();
   Row(db_ih, G) += dbias;
   Row(db_hh, G) += dbias;
-  if (dx) Mat(dx, N, s.in).noalias() += dG * Mat(w_ih, G, s.in);
+  if (dx) Gemm(Mat(dx, N, s.in), dG, Mat(w_ih, G, s.in), true);
 }
 
 template void LstmForward<float>(const LstmShape&, int64_t, int64_t, const float*, const uint8_t*, const float*,

@@ -17,7 +17,7 @@ void Adam::Step(float* params, const float* grads, float lr) {
   float* m = m_.data();
   float* v = v_.data();
   const int64_t n = size();
-#pragma omp parallel for simd schedule(static)
+#pragma omp parallel for simd schedule(static) if (n > (1 << 18))
   for (int64_t i = 0; i < n; ++i) {
     const float g = grads[i];
     m[i] = b1 * m[i] + (1.0f - b1) * g;

@@ -6,7 +6,7 @@ namespace qs {
 
 double GlobalNorm(const float* grads, int64_t n) {
   double sum = 0;
-#pragma omp parallel for simd reduction(+ : sum) schedule(static)
+#pragma omp parallel for simd reduction(+ : sum) schedule(static) if (n > (1 << 18))
   for (int64_t i = 0; i < n; ++i) sum += static_cast<double>(grads[i]) * grads[i];
   return std::sqrt(sum);
 }
@@ -17,7 +17,7 @@ double ClipGradNorm(float* grads, int64_t n, double max_norm) {
   const double coef = max_norm / (norm + 1e-6);
   if (coef < 1.0) {
     const float c = static_cast<float>(coef);
-#pragma omp parallel for simd schedule(static)
+#pragma omp parallel for simd schedule(static) if (n > (1 << 18))
     for (int64_t i = 0; i < n; ++i) grads[i] *= c;
   }
   return norm;

@@ -11,7 +11,7 @@ namespace {
 
 bool AllFinite(const float* v, int64_t n) {
   bool ok = true;
-#pragma omp parallel for simd reduction(&& : ok) schedule(static)
+#pragma omp parallel for simd reduction(&& : ok) schedule(static) if (n > (1 << 18))
   for (int64_t i = 0; i < n; ++i) ok = ok && std::isfinite(v[i]);
   return ok;
 }

@@ -2,15 +2,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "common/nn/categorical.h"
 #include "common/nn/concat.h"
 #include "common/nn/conv2d.h"
+#include "common/nn/gemm.h"
 #include "common/nn/linear.h"
 #include "common/nn/lstm.h"
 #include "common/nn/mlp_head.h"
 #include "common/nn/relu.h"
+#include "common/nn/tensor.h"
 #include "tests/common/nn/gradcheck.h"
 
 namespace qs::nn {
@@ -54,6 +57,24 @@ TEST(LinearTest, BackwardMatchesFiniteDifferences) {
   EXPECT_TRUE(GradientMatches("db", CheckGradient(b.data(), b.size(), db.data(), loss)));
 }
 
+TEST(GemmTest, SplitProductsEqualTheDirectProduct) {
+  Rng rng(11);
+  // Tall (split by rows), wide (split by columns), transposed operands, accumulate; all above
+  // the parallel threshold.
+  for (const auto& [m, k, n] : {std::tuple{int64_t{301}, int64_t{200}, int64_t{150}},
+                                std::tuple{int64_t{40}, int64_t{300}, int64_t{900}}}) {
+    ASSERT_GT(double(m) * k * n, kParallelWork);
+    const auto a = RandomVector(m * k, rng), bt = RandomVector(n * k, rng);  // a [m, k], bt [n, k]
+    std::vector<double> c(m * n, 1.0);
+    Gemm(Mat(c.data(), m, n), Mat(a.data(), m, k), Mat(bt.data(), n, k).transpose(), true);
+    const MatR<double> ref = MatR<double>::Ones(m, n) + Mat(a.data(), m, k) * Mat(bt.data(), n, k).transpose();
+    EXPECT_LT((Mat(c.data(), m, n) - ref).cwiseAbs().maxCoeff(), 1e-10) << m << "x" << n;
+    std::vector<double> ct(n * m);
+    Gemm(Mat(ct.data(), n, m), Mat(bt.data(), n, k), Mat(a.data(), m, k).transpose(), false);
+    EXPECT_LT((Mat(ct.data(), n, m) - ref.transpose() + MatR<double>::Ones(n, m)).cwiseAbs().maxCoeff(), 1e-10);
+  }
+}
+
 TEST(ReluTest, ForwardAndBackward) {
   std::vector<double> x = {-1, 0, 2, -0.5, 3};
   ReluForward<double>(5, x.data());
@@ -93,47 +114,68 @@ std::vector<double> NaiveConv(const Conv2dShape& s, int64_t n, const std::vector
   return out;
 }
 
-TEST(Conv2dTest, ForwardMatchesDirectConvolutionAcrossChunks) {
+// Big enough for several im2col chunks and more multiply-adds than Conv2d runs serially, so that
+// the OpenMP path (per-thread scratch and weight-gradient partial sums) is the one tested.
+const Conv2dShape kParallelShape{20, 20, 8, 16, 4, 2};  // -> 9x9x16
+constexpr int64_t kParallelN = 100;
+static_assert(kParallelN * 81 * 128 * 16 > 2 * kParallelWork, "the parallel path must run");
+
+TEST(Conv2dTest, ForwardMatchesDirectConvolution) {
   Rng rng(2);
-  const Conv2dShape s{11, 13, 3, 5, 4, 2};  // 11x13x3 -> 4x5x5
-  ASSERT_EQ(s.out_h(), 4);
-  ASSERT_EQ(s.out_w(), 5);
-  // Enough samples for several 512 KB im2col chunks, so the parallel path runs too.
-  const int64_t n = 300;
-  const auto in = RandomVector(n * s.in_size(), rng), w = RandomVector(s.weight_size(), rng),
-             b = RandomVector(s.out_c, rng);
-  std::vector<double> out(n * s.out_size());
-  Conv2dForward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), b.data(), out.data());
-  const auto ref = NaiveConv(s, n, in, w, b);
-  double max_err = 0;
-  for (size_t i = 0; i < ref.size(); ++i) max_err = std::max(max_err, std::abs(ref[i] - out[i]));
-  EXPECT_LT(max_err, 1e-12);
+  for (const auto& [s, n] : {std::pair{Conv2dShape{11, 13, 3, 5, 4, 2}, int64_t{7}},  // 4x5x5, serial
+                             std::pair{kParallelShape, kParallelN}}) {
+    const auto in = RandomVector(n * s.in_size(), rng), w = RandomVector(s.weight_size(), rng),
+               b = RandomVector(s.out_c, rng);
+    std::vector<double> out(n * s.out_size());
+    Conv2dForward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), b.data(), out.data());
+    const auto ref = NaiveConv(s, n, in, w, b);
+    double max_err = 0;
+    for (size_t i = 0; i < ref.size(); ++i) max_err = std::max(max_err, std::abs(ref[i] - out[i]));
+    EXPECT_LT(max_err, 1e-12) << "n = " << n;
+  }
 }
 
 TEST(Conv2dTest, BackwardMatchesFiniteDifferences) {
   Rng rng(3);
   const Conv2dShape s{9, 9, 2, 3, 3, 2};  // -> 4x4x3
-  for (int64_t n : {int64_t{2}, int64_t{240}}) {  // one chunk (Eigen threads) and two (OpenMP)
-    auto in = RandomVector(n * s.in_size(), rng), w = RandomVector(s.weight_size(), rng),
-         b = RandomVector(s.out_c, rng);
-    const auto r = RandomVector(n * s.out_size(), rng);
-    std::vector<double> out(n * s.out_size());
-    auto loss = [&] {
-      Conv2dForward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), b.data(), out.data());
-      return Dot(r, out.data());
-    };
-    std::vector<double> din(in.size(), 0.0), dw(w.size(), 0.0), db(b.size(), 0.0);
-    loss();
-    Conv2dBackward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), r.data(), dw.data(), db.data(),
-                                   din.data());
-    std::vector<int64_t> some_inputs;  // the first and last samples' inputs
-    for (int64_t i = 0; i < s.in_size(); ++i) some_inputs.push_back(i);
-    for (int64_t i = (n - 1) * s.in_size(); i < n * s.in_size(); ++i) some_inputs.push_back(i);
-    EXPECT_TRUE(GradientMatches("din n=" + std::to_string(n),
-                                CheckGradient(in.data(), in.size(), din.data(), loss, some_inputs)));
-    EXPECT_TRUE(GradientMatches("dw n=" + std::to_string(n), CheckGradient(w.data(), w.size(), dw.data(), loss)));
-    EXPECT_TRUE(GradientMatches("db n=" + std::to_string(n), CheckGradient(b.data(), b.size(), db.data(), loss)));
-  }
+  const int64_t n = 2;
+  auto in = RandomVector(n * s.in_size(), rng), w = RandomVector(s.weight_size(), rng), b = RandomVector(s.out_c, rng);
+  const auto r = RandomVector(n * s.out_size(), rng);
+  std::vector<double> out(n * s.out_size());
+  auto loss = [&] {
+    Conv2dForward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), b.data(), out.data());
+    return Dot(r, out.data());
+  };
+  std::vector<double> din(in.size(), 0.0), dw(w.size(), 0.0), db(b.size(), 0.0);
+  loss();
+  Conv2dBackward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), r.data(), dw.data(), db.data(),
+                                 din.data());
+  EXPECT_TRUE(GradientMatches("din", CheckGradient(in.data(), in.size(), din.data(), loss)));
+  EXPECT_TRUE(GradientMatches("dw", CheckGradient(w.data(), w.size(), dw.data(), loss)));
+  EXPECT_TRUE(GradientMatches("db", CheckGradient(b.data(), b.size(), db.data(), loss)));
+}
+
+TEST(Conv2dTest, ParallelBackwardEqualsSumOfSerialPerSampleBackwards) {
+  Rng rng(4);
+  const Conv2dShape& s = kParallelShape;
+  const int64_t n = kParallelN;
+  const auto in = RandomVector(n * s.in_size(), rng), w = RandomVector(s.weight_size(), rng),
+             dout = RandomVector(n * s.out_size(), rng);
+  std::vector<double> din(in.size(), 0.0), dw(w.size(), 0.0), db(s.out_c, 0.0);
+  Conv2dBackward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), dout.data(), dw.data(), db.data(),
+                                 din.data());
+  std::vector<double> din1(in.size(), 0.0), dw1(w.size(), 0.0), db1(s.out_c, 0.0);
+  for (int64_t i = 0; i < n; ++i)  // one sample at a time: the serial path
+    Conv2dBackward<double, double>(s, 1, in.data() + i * s.in_size(), s.in_size(), 1.0, w.data(),
+                                   dout.data() + i * s.out_size(), dw1.data(), db1.data(),
+                                   din1.data() + i * s.in_size());
+  double e_in = 0, e_w = 0, e_b = 0;
+  for (size_t i = 0; i < din.size(); ++i) e_in = std::max(e_in, std::abs(din[i] - din1[i]));
+  for (size_t i = 0; i < dw.size(); ++i) e_w = std::max(e_w, std::abs(dw[i] - dw1[i]));
+  for (int64_t i = 0; i < s.out_c; ++i) e_b = std::max(e_b, std::abs(db[i] - db1[i]));
+  EXPECT_LT(e_in, 1e-10);
+  EXPECT_LT(e_w, 1e-9);
+  EXPECT_LT(e_b, 1e-9);
 }
 
 TEST(Conv2dTest, Uint8InputIsScaledAndStrided) {

@@ -1,0 +1,58 @@
+// Matrix products with explicit, coarse threading: C (+)= A · B split into row (or column) blocks
+// across OpenMP threads, each block a single-threaded Eigen GEMM.
+//
+// Why not Eigen's own threading: it synchronises its threads by spinning at every panel of the
+// product, and starts threads for products as small as 50k multiply-adds. On a machine shared with
+// other processes (actors, other learners, a build), one descheduled thread then stalls the other
+// at every panel, and the many small products of a step (LSTM, heads, Act) each pay for a thread
+// hand-off. Here a product only goes parallel above kParallelWork multiply-adds, threads meet once
+// at the end, and everything else runs on the calling thread. The first use turns Eigen's internal
+// threading off for the process (Eigen::setNbThreads(1)); common/nn does all threading itself.
+// Inside an existing parallel region (a conv chunk, say) products always run single-threaded.
+#pragma once
+
+#include <omp.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdint>
+
+namespace qs::nn {
+
+// Below this many multiply-adds a product runs on the calling thread (~0.1 ms of work).
+inline constexpr double kParallelWork = 4.0e6;
+
+// Turns Eigen's internal GEMM threading off, once per process.
+void UseExplicitThreading();
+
+// c = a · b, or c += a · b when accumulate. a, b may be Eigen maps, transposes or blocks;
+// c a writable map or block.
+template <typename C, typename A, typename B>
+void Gemm(C&& c, const A& a, const B& b, bool accumulate) {
+  UseExplicitThreading();
+  const int64_t m = c.rows(), n = c.cols(), k = a.cols();
+  const double work = static_cast<double>(m) * n * k;
+  auto run = [&](auto&& cc, const auto& aa, const auto& bb) {
+    if (accumulate) cc.noalias() += aa * bb;
+    else cc.noalias() = aa * bb;
+  };
+  const int max_threads = omp_in_parallel() ? 1 : omp_get_max_threads();
+  const int threads = static_cast<int>(std::min<double>(max_threads, std::max(1.0, work / kParallelWork)));
+  if (threads <= 1) {
+    run(c, a, b);
+    return;
+  }
+  // Split the longer side of C in blocks that are multiples of 16 (whole AVX-512 vectors).
+  const bool by_rows = m >= n;
+  const int64_t len = by_rows ? m : n;
+  const int64_t block = ((len + threads - 1) / threads + 15) / 16 * 16;
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int t = 0; t < threads; ++t) {
+    const int64_t lo = std::min(len, t * block), hi = std::min(len, lo + block);
+    if (hi <= lo) continue;
+    if (by_rows) run(c.middleRows(lo, hi - lo), a.middleRows(lo, hi - lo), b);
+    else run(c.middleCols(lo, hi - lo), a, b.middleCols(lo, hi - lo));
+  }
+}
+
+}  // namespace qs::nn
