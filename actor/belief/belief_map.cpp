@@ -32,12 +32,12 @@ bool CoversFloor(const Solid& s) {
 
 }  // namespace
 
-double CellEntropyBits(double l) {
+float CellEntropyBits(float l) {
   // p = sigmoid(l). H = log2(1 + e^-|l|) + |l| e^-|l| / ((1 + e^-|l|) ln 2): the form that stays
   // accurate when p is within rounding of 0 or 1.
-  const double a = std::abs(l);
-  const double e = std::exp(-a);
-  return (std::log1p(e) + a * e / (1.0 + e)) / std::numbers::ln2;
+  const float a = std::abs(l);
+  const float e = std::exp(-a);
+  return (std::log1p(e) + a * e / (1.0f + e)) / std::numbers::ln2_v<float>;
 }
 
 void ValidateBelief(const BeliefConfig& c) {
@@ -82,7 +82,7 @@ double BeliefMap::Update(const std::vector<CellObservation>& observations) {
   double gain = 0;
   for (const CellObservation& o : observations) {
     const float l = log_odds_[o.cell] + (o.detected ? l_occ_ : l_emp_);
-    const float h = static_cast<float>(CellEntropyBits(l));
+    const float h = CellEntropyBits(l);
     gain += static_cast<double>(entropy_[o.cell]) - h;
     log_odds_[o.cell] = l;
     entropy_[o.cell] = h;
@@ -95,7 +95,7 @@ double BeliefMap::InformationGain(const std::vector<CellObservation>& observatio
   double gain = 0;
   for (const CellObservation& o : observations) {
     const float l = log_odds_[o.cell] + (o.detected ? l_occ_ : l_emp_);
-    gain += static_cast<double>(entropy_[o.cell]) - static_cast<float>(CellEntropyBits(l));
+    gain += static_cast<double>(entropy_[o.cell]) - CellEntropyBits(l);
   }
   return gain;
 }

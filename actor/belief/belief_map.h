@@ -16,8 +16,10 @@
 
 namespace qs {
 
-// Binary entropy in bits of a cell with log-odds l (Eq. 2.7), accurate for large |l|.
-double CellEntropyBits(double log_odds);
+// Binary entropy in bits of a cell with log-odds l (Eq. 2.7), accurate for large |l|. Float:
+// cells store float entropy, and float exp/log1p are several times cheaper than double on the
+// hot path (hundreds of cells per step); the result is within 1e-6 of the exact value.
+float CellEntropyBits(float log_odds);
 
 // One cell observation: cell index and whether the classifier reported a target there.
 struct CellObservation {

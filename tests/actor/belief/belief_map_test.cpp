@@ -18,16 +18,16 @@ double NaiveEntropy(double l) {
 }
 
 TEST(BeliefMapTest, EntropyMatchesEquation27) {
-  EXPECT_DOUBLE_EQ(CellEntropyBits(0.0), 1.0);
-  for (double l : {-8.0, -3.0, -2.0, -0.5, 0.3, 1.0, 2.0, 6.0}) {
-    EXPECT_NEAR(CellEntropyBits(l), NaiveEntropy(l), 1e-12) << l;
-    EXPECT_DOUBLE_EQ(CellEntropyBits(l), CellEntropyBits(-l));
+  EXPECT_FLOAT_EQ(CellEntropyBits(0.0f), 1.0f);
+  for (float l : {-8.0f, -3.0f, -2.0f, -0.5f, 0.3f, 1.0f, 2.0f, 6.0f}) {
+    EXPECT_NEAR(CellEntropyBits(l), NaiveEntropy(l), 1e-6) << l;
+    EXPECT_EQ(CellEntropyBits(l), CellEntropyBits(-l));
   }
   // p = sigmoid(-2) = 0.119203: H = 0.119203 * 3.06847 + 0.880797 * 0.183152 = 0.527065 bits.
-  EXPECT_NEAR(CellEntropyBits(-2.0), 0.527065, 1e-6);
+  EXPECT_NEAR(CellEntropyBits(-2.0f), 0.527065, 1e-6);
   // Stays finite and positive where the naive form breaks down (p rounds to 0).
-  EXPECT_GT(CellEntropyBits(-60.0), 0.0);
-  EXPECT_LT(CellEntropyBits(-60.0), 1e-20);
+  EXPECT_GT(CellEntropyBits(-60.0f), 0.0f);
+  EXPECT_LT(CellEntropyBits(-60.0f), 1e-20f);
 }
 
 TEST(BeliefMapTest, PriorIsOneBitEverywhere) {
