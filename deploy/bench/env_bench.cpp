@@ -2,7 +2,8 @@
 //
 //   qs-bench env [--scenario NAME] [--reps N] [--steps N] [--envs N]
 //
-// render_frames_per_s: DepthCamera::Render alone at the poses of a recorded random episode.
+// render_frames_per_s: DepthCamera::Render alone at the poses the steps just visited (the same
+//                      worlds, one scene each), one thread.
 // step_per_s:          SearchEnv::Step with uniformly random actions (collision, render, sensor,
 //                      belief, maps, observation), one thread; resets are timed separately.
 //                      A step that does not move ("nothing", invalid moves) reuses the last
@@ -65,13 +66,16 @@ int RunEnvBench(const std::vector<std::string>& args) {
 
   SearchEnv env(sc, ec);
   std::vector<float> depth(env.camera().num_pixels());
-  std::vector<double> render_rate, reset_ms;
+  std::vector<double> reset_ms;
   struct Variant {
     const char* metric;
     int num_actions;  // actions drawn uniformly from [0, num_actions): 5 excludes "nothing"
-    std::vector<double> rate, rendered;
+    std::vector<double> rate, rendered, render_rate;
   };
-  Variant variants[2] = {{"step_per_s", kNumActions, {}, {}}, {"step_per_s_moving", kNothing, {}, {}}};
+  Variant variants[2] = {{"step_per_s", kNumActions, {}, {}, {}}, {"step_per_s_moving", kNothing, {}, {}, {}}};
+  // Steps and bare renders alternate in blocks of kBlock, so that both see the same machine load
+  // (the machines are shared): the ratio stays meaningful even when the absolute rates wander.
+  constexpr int kBlock = 32;
   for (int rep = 0; rep < reps; ++rep) {
     for (Variant& variant : variants) {
       Rng rng(100 + rep);
@@ -79,52 +83,50 @@ int RunEnvBench(const std::vector<std::string>& args) {
       double t_reset = NowSeconds();
       env.Reset(seed);
       reset_ms.push_back(1e3 * (NowSeconds() - t_reset));
-      std::vector<Pose> poses;
-      std::vector<uint64_t> pose_seed;
+      auto scene = std::make_unique<EmbreeScene>(env.world());
+      int resets = 0;
       const int64_t renders_before = env.renders();
-      double stepping = 0;
-      for (int t = 0; t < steps; ++t) {
-        const int action = static_cast<int>(rng.Below(variant.num_actions));
+      double stepping = 0, rendering = 0;
+      std::vector<Pose> block;
+      for (int t = 0; t < steps; t += kBlock) {
+        block.clear();
+        bool ended = false;
         const double t0 = NowSeconds();
-        const StepResult r = env.Step(action);
+        for (int i = 0; i < kBlock && t + i < steps && !ended; ++i) {
+          const StepResult r = env.Step(static_cast<int>(rng.Below(variant.num_actions)));
+          block.push_back(env.pose());
+          ended = r.terminated || r.truncated;
+        }
         stepping += NowSeconds() - t0;
-        poses.push_back(env.pose());
-        pose_seed.push_back(seed);
-        if (r.terminated || r.truncated) {
+        const double t1 = NowSeconds();
+        for (const Pose& p : block) env.camera().Render(*scene, p, depth.data());
+        rendering += NowSeconds() - t1;
+        if (ended) {
           t_reset = NowSeconds();
           env.Reset(++seed);
           reset_ms.push_back(1e3 * (NowSeconds() - t_reset));
+          scene = std::make_unique<EmbreeScene>(env.world());  // untimed: the baseline's own scene
+          ++resets;
         }
+        t -= kBlock - static_cast<int>(block.size());  // a block cut short by an episode end
       }
-      // Reset renders z_0 too; count only the renders made inside Step.
-      const int64_t resets = static_cast<int64_t>(seed - (1 + rep * 1000));
       variant.rate.push_back(steps / stepping);
+      // Reset renders z_0 too; count only the renders made inside Step.
       variant.rendered.push_back(static_cast<double>(env.renders() - renders_before - resets) / steps);
-      if (&variant != &variants[0]) continue;
-      // Bare rendering at the same poses in the same worlds (one scene per world, built untimed).
-      double rendering = 0;
-      size_t i = 0;
-      while (i < poses.size()) {
-        SearchEnv world_env(sc, ec);
-        world_env.Reset(pose_seed[i]);
-        EmbreeScene scene(world_env.world());
-        const uint64_t s = pose_seed[i];
-        const double t0 = NowSeconds();
-        size_t j = i;
-        for (; j < poses.size() && pose_seed[j] == s; ++j) env.camera().Render(scene, poses[j], depth.data());
-        rendering += NowSeconds() - t0;
-        i = j;
-      }
-      render_rate.push_back(poses.size() / rendering);
+      variant.render_rate.push_back(steps / rendering);
     }
   }
-  const double render = Median(render_rate);
   const int width = ec.camera().width();
-  Print({"env", "render_frames_per_s", "frames/s", render, "", 0, reps, tag + ", \"resolution\": " + std::to_string(width)});
-  Print({"env", "render_mrays_per_s", "Mrays/s", render * width * ec.camera().height() / 1e6, "", 0, reps, tag});
   for (const Variant& v : variants) {
-    const double rate = Median(v.rate);
-    Print({"env", v.metric, "steps/s", rate, "render_frames_per_s", rate / render, reps,
+    // The ratio is taken per repetition (same load), then the median.
+    std::vector<double> ratios;
+    for (size_t i = 0; i < v.rate.size(); ++i) ratios.push_back(v.rate[i] / v.render_rate[i]);
+    const double render = Median(v.render_rate);
+    const std::string suffix = v.num_actions == kNumActions ? "" : "_moving";
+    Print({"env", "render_frames_per_s" + suffix, "frames/s", render, "", 0, reps,
+           tag + ", \"resolution\": " + std::to_string(width)});
+    Print({"env", "render_mrays_per_s" + suffix, "Mrays/s", render * width * ec.camera().height() / 1e6, "", 0, reps, tag});
+    Print({"env", v.metric, "steps/s", Median(v.rate), "render_frames_per_s" + suffix, Median(ratios), reps,
            tag + ", \"rendered_fraction\": " + std::to_string(Median(v.rendered))});
   }
   Print({"env", "reset_ms", "ms", Median(reset_ms), "", 0, static_cast<int>(reset_ms.size()), tag});
