@@ -1,7 +1,7 @@
 # Protobuf messages shared by every process (and by the rollout store on disk).
 # protoc runs with the repository root as import path, so generated code includes
 # "proto/<name>.pb.h" and lands in <build>/proto/.
-set(QS_PROTOS config weights)
+set(QS_PROTOS config weights rollout metrics episode status)
 set(qs_proto_sources)
 foreach(name IN LISTS QS_PROTOS)
   set(out ${CMAKE_BINARY_DIR}/proto/${name}.pb)
@@ -15,3 +15,11 @@ endforeach()
 add_library(qs_proto STATIC ${qs_proto_sources})
 target_link_libraries(qs_proto PUBLIC protobuf::libprotobuf)
 target_include_directories(qs_proto PUBLIC ${CMAKE_BINARY_DIR})
+
+# The DDS envelope (envelope.idl): idlc writes <build>/proto/envelope.{c,h}; code includes
+# "proto/envelope.h". GLOBAL so that CycloneDDS::ddsc is visible to common/ and the tests.
+find_package(CycloneDDS 0.10 REQUIRED GLOBAL)
+idlc_generate(TARGET qs_envelope_idl FILES envelope.idl)
+add_library(qs_envelope STATIC)
+target_link_libraries(qs_envelope PRIVATE qs_envelope_idl PUBLIC CycloneDDS::ddsc)
+target_include_directories(qs_envelope PUBLIC ${CMAKE_BINARY_DIR})

@@ -1,0 +1,66 @@
+// Participant: one process's membership in a DDS domain (RAII over dds_create_participant).
+//
+//   TransportConfig cfg;                       // domain_id, profile ("local" by default), peers
+//   Participant participant(cfg, "qs-actor-3");
+//   Writer<RolloutChunk> chunks(participant, kRolloutTopic, run_id, "actor-3", cfg);
+//   ... another thread or a signal-handling thread: participant.RequestShutdown();
+//
+// The Cyclone configuration (CycloneConfig(cfg): a built-in profile, a file, inline XML or
+// CYCLONEDDS_URI) is applied with dds_create_domain when this process first opens the domain;
+// further participants on the same domain in the same process share it and must ask for the same
+// configuration (ConfigError otherwise). The domain is deleted with its last Participant.
+//
+// Shutdown: RequestShutdown() triggers a guard condition that every Reader / WaitGroup /
+// WaitForReaders of this participant waits on, so a blocked wait returns kShutdown at once. It
+// is sticky (every later wait returns at once too). It is thread-safe but not
+// async-signal-safe: from a signal, wake a thread (e.g. sigwait) that calls it.
+//
+// Ownership: Writers, Readers and WaitGroups refer to their Participant, which must outlive
+// them. Thread-safety: every member may be called from any thread.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+
+#include "common/transport/topics.h"
+#include "proto/config.pb.h"
+
+namespace qs {
+
+class Participant {
+ public:
+  // ConfigError for a bad config (ValidateTransport) or a profile file that does not exist;
+  // TransportError if Cyclone refuses the configuration or cannot create the participant.
+  explicit Participant(const TransportConfig& cfg, const std::string& name = "");
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  dds_entity_t handle() const { return participant_; }
+  uint32_t domain_id() const { return domain_id_; }
+
+  // The topic entity of a channel (type qs::Envelope), created on first use.
+  dds_entity_t topic(Channel channel);
+
+  void RequestShutdown();
+  bool shutdown_requested() const { return shutdown_.load(std::memory_order_acquire); }
+  // The guard condition RequestShutdown triggers (for attaching to a waitset).
+  dds_entity_t shutdown_condition() const { return guard_; }
+
+ private:
+  void Release();  // deletes the participant and, if it was the last, the domain
+
+  uint32_t domain_id_ = 0;
+  dds_entity_t participant_ = 0;
+  dds_entity_t guard_ = 0;
+  std::atomic<bool> shutdown_{false};
+  std::mutex topics_mutex_;
+  std::array<dds_entity_t, kNumChannels> topics_{};
+};
+
+}  // namespace qs
