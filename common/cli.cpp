@@ -1,7 +1,9 @@
 #include "common/cli.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <sstream>
 
 #include "common/config.h"
@@ -138,6 +140,15 @@ RunConfig CommandLine::LoadRunConfig() const {
   if (!GetAll("--config").empty()) LoadConfigFile(Get("--config"), &cfg);
   ApplyOverrides(GetAll("--set"), &cfg);
   return cfg;
+}
+
+int RunMain(const char* program, int (*real_main)(int, char**), int argc, char** argv) {
+  try {
+    return real_main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
 }
 
 }  // namespace qs

@@ -62,4 +62,8 @@ class CommandLine {
   bool help_ = false;
 };
 
+// The body of every binary's main(): runs real_main and turns an escaping exception into the
+// one-line error "<program>: <what>" on stderr with exit code 1.
+int RunMain(const char* program, int (*real_main)(int, char**), int argc, char** argv);
+
 }  // namespace qs

@@ -105,11 +105,4 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace qs
 
-int main(int argc, char** argv) {
-  try {
-    return qs::Main(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "qs-render: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return qs::RunMain("qs-render", qs::Main, argc, argv); }
