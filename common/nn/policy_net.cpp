@@ -1,5 +1,7 @@
 #include "common/nn/policy_net.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -28,6 +30,9 @@ ObsView PackedObs(const uint8_t* obs, const float* action_vec, int64_t image_siz
 namespace {
 
 const char* const kImageNames[PolicyNetConfig::kImages] = {"depth", "local", "global"};
+
+// Below this many samples the three encoders run concurrently instead of splitting each layer.
+constexpr int64_t kSmallBatch = 4;
 
 struct EncoderShapes {
   Conv2dShape c1, c2, c3;
@@ -169,12 +174,19 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
   ws.steps = steps;
   ws.batch = batch;
   const T scale = T(1) / T(255);
+  // Reserve first: the encoders may then run concurrently without touching shared vectors.
   for (int k = 0; k < PolicyNetConfig::kImages; ++k) {
+    Reserve(ws.a1[k], N * e.c1.out_size());
+    Reserve(ws.a2[k], N * e.c2.out_size());
+    Reserve(ws.a3[k], N * e.c3.out_size());
+    Reserve(ws.feat[k], N * F);
+  }
+  auto encode = [&](int k) {
     const auto& o = off_->enc[k];
-    T* a1 = Reserve(ws.a1[k], N * e.c1.out_size());
-    T* a2 = Reserve(ws.a2[k], N * e.c2.out_size());
-    T* a3 = Reserve(ws.a3[k], N * e.c3.out_size());
-    T* feat = Reserve(ws.feat[k], N * F);
+    T* a1 = ws.a1[k].data();
+    T* a2 = ws.a2[k].data();
+    T* a3 = ws.a3[k].data();
+    T* feat = ws.feat[k].data();
     Conv2dForward<T, uint8_t>(e.c1, N, obs.images[k], obs.image_stride, scale, P + o.c1w, P + o.c1b, a1);
     ReluForward<T>(N * e.c1.out_size(), a1);
     Conv2dForward<T, T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, P + o.c2b, a2);
@@ -183,6 +195,14 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
     ReluForward<T>(N * e.c3.out_size(), a3);
     LinearForward<T>(e.fc, N, a3, P + o.fcw, P + o.fcb, feat);
     ReluForward<T>(N * F, feat);
+  };
+  // A few samples (Act for one or two envs) are too little work to split inside a layer; run the
+  // three encoders side by side instead, each on one thread. Larger batches split every layer.
+  if (N < kSmallBatch && !omp_in_parallel() && omp_get_max_threads() > 1) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(omp_get_max_threads(), PolicyNetConfig::kImages))
+    for (int k = 0; k < PolicyNetConfig::kImages; ++k) encode(k);
+  } else {
+    for (int k = 0; k < PolicyNetConfig::kImages; ++k) encode(k);
   }
   T* av = Reserve(ws.av, N * V);
   for (int64_t i = 0; i < N * V; ++i) av[i] = static_cast<T>(obs.action_vec[i]);

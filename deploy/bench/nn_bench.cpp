@@ -8,15 +8,20 @@
 // act_steps_per_s_b1/16: PolicyNet::Act (features, LSTM step, heads, sampling) for 1 and 16 envs,
 //                        env steps per second, median of --reps runs of --act-calls calls.
 // Each has "baseline": the same measurement by tests/reference/bench_torch.py (PyTorch, same
-// shapes, same thread count), run by this process before its own measurements, and the ratio.
+// shapes, same thread count) and the ratio. The PyTorch process runs beside this one as a server
+// and the repetitions alternate (ours, PyTorch, ours, ...), so that load from other processes on
+// a shared machine falls on both alike; each figure is the median of its own repetitions.
 // update_peak_rss:       peak resident memory of the process through one PpoUpdater::Update over
 //                        an 8,192-step batch (16 envs x 512 steps, 2 epochs of 1024-sample
 //                        minibatches), measured first, so that nothing else has raised the peak;
 //                        with update_seconds and update_samples_per_s of that update.
 #include <omp.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -41,24 +46,62 @@ double PeakRssMb() {
   return ru.ru_maxrss / 1024.0;  // kilobytes on Linux
 }
 
-// Runs the PyTorch baseline; "metric value" lines into a map (empty if it could not run).
-std::map<std::string, double> RunTorch(const std::string& python, const std::string& script, int reps,
-                                       int act_calls, int threads) {
-  std::map<std::string, double> out;
-  const std::string cmd = python + " " + script + " --threads " + std::to_string(threads) + " --reps " +
-                          std::to_string(reps) + " --act-calls " + std::to_string(act_calls) + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char line[512];
-  while (std::fgets(line, sizeof line, p)) {
-    char name[128];
-    double v;
-    if (std::sscanf(line, "%127s %lf", name, &v) == 2) out[name] = v;
-    else std::fprintf(stderr, "bench_torch.py: %s", line);
+// tests/reference/bench_torch.py --serve as a child process: one command line in, "seconds S" out.
+class TorchServer {
+ public:
+  TorchServer(const std::string& python, const std::string& script, int threads, int act_calls) {
+    int to_child[2], from_child[2];
+    if (pipe(to_child) != 0 || pipe(from_child) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(to_child[0], 0);
+      dup2(from_child[1], 1);
+      close(to_child[1]);
+      close(from_child[0]);
+      const std::string t = std::to_string(threads), a = std::to_string(act_calls);
+      execl(python.c_str(), python.c_str(), script.c_str(), "--serve", "--threads", t.c_str(), "--act-calls",
+            a.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(to_child[0]);
+    close(from_child[1]);
+    in_ = fdopen(to_child[1], "w");
+    out_ = fdopen(from_child[0], "r");
+    char line[256];
+    ok_ = pid_ > 0 && out_ && std::fgets(line, sizeof line, out_) && std::string(line).rfind("ready", 0) == 0;
+    if (!ok_) std::fprintf(stderr, "qs-bench nn: %s %s did not start; no PyTorch baseline\n", python.c_str(),
+                           script.c_str());
   }
-  if (pclose(p) != 0) std::fprintf(stderr, "qs-bench nn: '%s' failed; no PyTorch baseline\n", cmd.c_str());
-  return out;
-}
+  ~TorchServer() {
+    if (in_) {
+      std::fprintf(in_, "quit\n");
+      std::fclose(in_);
+    }
+    if (out_) std::fclose(out_);
+    if (pid_ > 0) waitpid(pid_, nullptr, 0);
+  }
+  bool ok() const { return ok_; }
+  // Seconds of one repetition of cmd ("train", "act 16"), or -1 if the server failed.
+  double Time(const std::string& cmd) {
+    if (!ok_) return -1;
+    std::fprintf(in_, "%s\n", cmd.c_str());
+    std::fflush(in_);
+    char line[256];
+    double t;
+    if (!std::fgets(line, sizeof line, out_) || std::sscanf(line, "seconds %lf", &t) != 1) {
+      ok_ = false;
+      std::fprintf(stderr, "qs-bench nn: PyTorch server stopped answering\n");
+      return -1;
+    }
+    return t;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* in_ = nullptr;
+  FILE* out_ = nullptr;
+  bool ok_ = false;
+};
 
 void FillRandomBatch(RolloutBatch* b, Rng& rng) {
   for (auto& v : b->obs) v = static_cast<uint8_t>(rng.NextU64());
@@ -119,15 +162,31 @@ int RunNnBench(const std::vector<std::string>& args) {
     Print({"nn", "update_samples_per_s", "samples/s", s.samples_per_s, "", 0, 1, extra});
   }
 
-  std::map<std::string, double> base;
-  if (torch) base = RunTorch(python, script, reps, act_calls, threads);
-  auto report = [&](const std::string& metric, const std::string& unit, double value) {
-    Line l{"nn", metric, unit, value, "", 0, reps, extra};
-    const auto it = base.find(metric);
-    if (it != base.end() && it->second > 0) {
+  std::unique_ptr<TorchServer> torch_server;
+  if (torch) torch_server = std::make_unique<TorchServer>(python, script, threads, act_calls);
+  // Alternates ours and PyTorch's repetitions (ours first on even reps, second on odd ones) and
+  // prints the median rate of each: rate = work / seconds.
+  auto measure = [&](const std::string& metric, const std::string& unit, double work, const std::function<void()>& ours,
+                     const std::string& torch_cmd) {
+    std::vector<double> mine, theirs;
+    for (int r = 0; r < reps; ++r) {
+      for (int side = 0; side < 2; ++side) {
+        if ((side == 0) == (r % 2 == 0)) {
+          const double t0 = NowSeconds();
+          ours();
+          mine.push_back(work / (NowSeconds() - t0));
+        } else if (torch_server && torch_server->ok()) {
+          const double t = torch_server->Time(torch_cmd);
+          if (t > 0) theirs.push_back(work / t);
+        }
+      }
+    }
+    Line l{"nn", metric, unit, Median(mine), "", 0, reps, extra};
+    if (!theirs.empty()) {
+      const double base = Median(theirs);
       l.baseline = "torch_" + metric;
-      l.ratio = value / it->second;
-      l.extra += ", \"baseline_value\": " + std::to_string(it->second);
+      l.ratio = l.value / base;
+      l.extra += ", \"baseline_value\": " + std::to_string(base);
     }
     Print(l);
   };
@@ -156,13 +215,7 @@ int RunNnBench(const std::vector<std::string>& args) {
       adam.Step(net.params(), net.grads(), 2.5e-4f);
     };
     step();  // warm-up: workspaces
-    std::vector<double> rates;
-    for (int r = 0; r < reps; ++r) {
-      const double t0 = NowSeconds();
-      step();
-      rates.push_back(N / (NowSeconds() - t0));
-    }
-    report("train_samples_per_s", "samples/s", Median(rates));
+    measure("train_samples_per_s", "samples/s", static_cast<double>(N), step, "train");
   }
   for (int64_t K : {int64_t{1}, int64_t{16}}) {
     std::vector<uint8_t> obs(K * 3 * S * S), starts(K, 0);
@@ -171,18 +224,14 @@ int RunNnBench(const std::vector<std::string>& args) {
     std::vector<int32_t> action(K);
     Rng act_rng(2);
     auto act = [&] {
-      net.Act({nn::PackedObs(obs.data(), av.data(), S), starts.data(), h.data(), c.data(), K},
-              {h.data(), c.data(), action.data(), logp.data(), value.data(), nullptr}, nn::ActMode::kSample,
-              &act_rng);
+      for (int i = 0; i < act_calls; ++i)
+        net.Act({nn::PackedObs(obs.data(), av.data(), S), starts.data(), h.data(), c.data(), K},
+                {h.data(), c.data(), action.data(), logp.data(), value.data(), nullptr}, nn::ActMode::kSample,
+                &act_rng);
     };
     act();
-    std::vector<double> rates;
-    for (int r = 0; r < reps; ++r) {
-      const double t0 = NowSeconds();
-      for (int i = 0; i < act_calls; ++i) act();
-      rates.push_back(K * act_calls / (NowSeconds() - t0));
-    }
-    report("act_steps_per_s_b" + std::to_string(K), "steps/s", Median(rates));
+    measure("act_steps_per_s_b" + std::to_string(K), "steps/s", static_cast<double>(K * act_calls), act,
+            "act " + std::to_string(K));
   }
   return 0;
 }

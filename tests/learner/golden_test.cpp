@@ -116,7 +116,7 @@ TEST(GoldenTest, LossAndEveryGradientMatchPyTorch) {
   for (const auto& t : g.net.layout().tensors()) {
     const std::vector<float> ref_t(grads.begin() + t.offset, grads.begin() + t.offset + t.size());
     const double err = ScaledError(g.net.grads() + t.offset, ref_t, 1e-9);
-    EXPECT_LT(err, 1e-4) << "gradient of " << t.name << " differs from PyTorch (scaled error " << err << ")";
+    EXPECT_LT(err, 2e-5) << "gradient of " << t.name << " differs from PyTorch (scaled error " << err << ")";
     EXPECT_TRUE(std::any_of(ref_t.begin(), ref_t.end(), [](float v) { return v != 0; }))
         << t.name << " has no gradient in the golden file: the comparison would be vacuous";
   }
