@@ -1,0 +1,141 @@
+#include "actor/eval/eval_command.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+
+#include "actor/eval/compare.h"
+#include "actor/eval/episode_media.h"
+#include "actor/eval/plots.h"
+#include "actor/eval/results_io.h"
+#include "actor/eval/runner.h"
+#include "actor/world/scenario.h"
+#include "common/config.h"
+#include "common/error.h"
+
+namespace qs {
+namespace {
+
+std::string ScenarioName(const ScenarioConfig& s) { return s.has_preset() ? s.preset() : "custom"; }
+
+void ProgressBar(int done, int total, double seconds) {
+  constexpr int kWidth = 30;
+  const int filled = total ? done * kWidth / total : kWidth;
+  const double eta = done ? seconds * (total - done) / done : 0.0;
+  std::fprintf(stderr, "\r[%s%s] %d/%d episodes  %.0f s  ETA %.0f s ", std::string(filled, '#').c_str(),
+               std::string(kWidth - filled, '.').c_str(), done, total, seconds, eta);
+  if (done == total) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+std::string SafeName(std::string s) {
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) c = '_';
+  return s;
+}
+
+}  // namespace
+
+EvaluateResult Evaluate(const EvaluateOptions& o) {
+  // Everything that can be wrong with the input is checked before the first episode.
+  const ScenarioConfig scenario = ResolveScenario(o.config.scenario());
+  ValidateEnv(o.config.env());
+  if (o.threads < 1 || o.threads > 1024) throw ConfigError("--threads " + std::to_string(o.threads) + " is out of range: allowed 1 .. 1024");
+  if (o.media_episodes < 0) throw ConfigError("--media " + std::to_string(o.media_episodes) + ": must be >= 0");
+  const uint64_t first = o.seed_base.value_or(o.config.seeds().eval_base());
+  EvalOptions run;
+  run.scenario = scenario;
+  run.env = o.config.env();
+  run.seeds = EvalSeeds(o.config.seeds(), first, o.episodes);
+  run.threads = o.threads;
+  std::unique_ptr<PolicyFactory> factory = MakePolicyFactory(o.policy, o.config);
+  const std::string name = SafeName(factory->name()) + "-" + ScenarioName(scenario);
+  StagedDir dir((std::filesystem::path(o.out) / name).string());
+
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  if (o.progress) run.progress = [&](int done, int total) { ProgressBar(done, total, seconds()); };
+  const int media = std::min(o.media_episodes, o.episodes);
+  run.observer = [&](int i) -> std::unique_ptr<EpisodeObserver> {
+    if (i >= media) return nullptr;
+    MediaOptions m;
+    const std::string suffix = media > 1 ? "_" + std::to_string(run.seeds[i]) : "";
+    m.trajectory_png = dir.path() + "/trajectory" + suffix + ".png";
+    m.video_mp4 = dir.path() + "/episode" + suffix + ".mp4";
+    m.title = factory->name() + ", " + ScenarioName(scenario) + ", seed " + std::to_string(run.seeds[i]);
+    return std::make_unique<EpisodeMedia>(m);
+  };
+  const std::vector<EpisodeRecord> records = RunEvaluation(run, *factory);
+  EvaluateResult result;
+  result.wall_seconds = seconds();
+  result.summary = Summarize(factory->name(), ScenarioName(scenario), o.config.env().success_entropy(), records);
+
+  WriteEpisodesCsv(dir.path() + "/episodes.csv", records);
+  WriteCurvesCsv(dir.path() + "/curves.csv", result.summary);
+  char extra[512];
+  std::snprintf(extra, sizeof extra,
+                "  \"policy\": \"%s\",\n  \"threads\": %d,\n  \"wall_seconds\": %.3f,\n  \"episodes_per_second\": %.4f",
+                o.policy.policy == "random" || o.policy.policy == "greedy" ? o.policy.policy.c_str() : "checkpoint",
+                o.threads, result.wall_seconds, o.episodes / std::max(1e-9, result.wall_seconds));
+  WriteSummaryJson(dir.path() + "/summary.json", result.summary, extra);
+  RunConfig effective = o.config;
+  *effective.mutable_scenario() = scenario;
+  WriteTextFile(dir.path() + "/config.pbtxt", ToTextConfig(effective));
+  WriteTextFile(dir.path() + "/table.md", FormatTable({result.summary}));
+  if (o.plots) {
+    const std::string why = PlotCurves({{factory->name(), "curves.csv"}}, ScenarioName(scenario), result.summary.beta, dir.path(), "curves");
+    if (!why.empty()) result.warnings.push_back("plots skipped: " + why);
+  }
+  dir.Commit();
+  result.dir = dir.final_path();
+  return result;
+}
+
+std::string Compare(const CompareOptions& o, std::vector<std::string>* warnings) {
+  if (o.dirs.empty()) throw ConfigError("compare: give one or more result folders (written by qs-eval --policy ...)");
+  std::vector<MethodResult> results;
+  for (const auto& d : o.dirs) results.push_back(LoadMethodResult(d));
+  const std::vector<TestRow> tests = CompareMethods(results);
+  const std::string md = FormatComparison(results, tests);
+  if (o.out.empty()) return md;
+
+  StagedDir dir(o.out);
+  WriteTextFile(dir.path() + "/compare.md", md);
+  std::string csv = "scenario,reference,method,success_p,steps_to_success_p,residual_entropy_p,invalid_actions_p,same_seeds\n";
+  for (const TestRow& t : tests) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, ",%.6g,%.6g,%.6g,%.6g,%d\n", t.success_p, t.steps_p, t.residual_p, t.invalid_p, t.same_seeds ? 1 : 0);
+    csv += t.scenario + "," + t.reference + "," + t.method + buf;
+  }
+  WriteTextFile(dir.path() + "/tests.csv", csv);
+  if (o.plots) {
+    std::vector<std::string> scenarios;
+    for (const auto& r : results)
+      if (std::find(scenarios.begin(), scenarios.end(), r.id.scenario) == scenarios.end()) scenarios.push_back(r.id.scenario);
+    for (const auto& s : scenarios) {
+      std::vector<PlotSeries> series;
+      double beta = 0.05;
+      for (const auto& r : results) {
+        if (r.id.scenario != s) continue;
+        // Curves recomputed from episodes.csv, so compare does not trust the folders' curves.csv.
+        const std::string file = SafeName(r.id.method) + "-" + SafeName(s) + ".curves.csv";
+        WriteCurvesCsv(dir.path() + "/" + file, r.summary);
+        series.push_back({r.id.method, file});
+        beta = r.id.beta;
+      }
+      const std::string why = PlotCurves(series, s, beta, dir.path(), SafeName(s));
+      if (!why.empty() && warnings) warnings->push_back("plots skipped: " + why);
+    }
+  }
+  dir.Commit();
+  return md;
+}
+
+}  // namespace qs

@@ -1,0 +1,178 @@
+#include "actor/eval/eval_policy.h"
+
+#include <omp.h>
+
+#include <filesystem>
+#include <mutex>
+
+#include "actor/baselines/greedy_policy.h"
+#include "actor/baselines/random_policy.h"
+#include "common/error.h"
+#include "common/nn/network_config.h"
+#include "common/nn/policy_net.h"
+#include "common/nn/weights_io.h"
+
+namespace qs {
+namespace {
+
+class RandomEval final : public EvalPolicy {
+ public:
+  void Begin(const std::vector<SearchEnv*>&, const std::vector<uint64_t>& seeds) override {
+    rngs_.clear();
+    for (uint64_t s : seeds) rngs_.emplace_back(RandomPolicySeed(s));
+  }
+  void Act(const std::vector<SearchEnv*>& envs, std::vector<int>* actions) override {
+    for (size_t k = 0; k < envs.size(); ++k) (*actions)[k] = rngs_[k].Act();
+  }
+
+ private:
+  std::vector<RandomPolicy> rngs_;
+};
+
+class GreedyEval final : public EvalPolicy {
+ public:
+  void Begin(const std::vector<SearchEnv*>&, const std::vector<uint64_t>&) override {}
+  void Act(const std::vector<SearchEnv*>& envs, std::vector<int>* actions) override {
+    for (size_t k = 0; k < envs.size(); ++k) (*actions)[k] = GreedyAction(*envs[k]);
+  }
+};
+
+template <typename P>
+class SimpleFactory final : public PolicyFactory {
+ public:
+  explicit SimpleFactory(std::string name) : name_(std::move(name)) {}
+  std::unique_ptr<EvalPolicy> Make() override { return std::make_unique<P>(); }
+  int batch() const override { return 1; }
+  const std::string& name() const override { return name_; }
+
+ private:
+  std::string name_;
+};
+
+// Networks are 15 MB each and slow to initialise: groups lease them from a pool, one per
+// concurrently running group at most.
+class NetworkFactory final : public PolicyFactory {
+ public:
+  NetworkFactory(const PolicySpec& spec, const RunConfig& cfg) : spec_(spec), net_cfg_(nn::FromProto(cfg.network())) {
+    const std::string& path = spec.policy;
+    if (!std::filesystem::is_regular_file(path)) throw ConfigError("--policy " + path + ": neither random, greedy nor an existing checkpoint file");
+    const PolicyWeights msg = nn::LoadWeightsFile(path);
+    auto net = std::make_unique<nn::PolicyNet>(net_cfg_);
+    try {
+      version_ = nn::LoadWeightsProto(msg, net.get());
+    } catch (const nn::LayoutError& e) {
+      throw ConfigError("policy checkpoint " + path + " does not fit the network of this run config (network.*): " +
+                        e.what());
+    }
+    params_.assign(net->params(), net->params() + net->num_params());
+    free_.push_back(std::move(net));
+    name_ = spec.name.empty() ? std::filesystem::path(path).stem().string() : spec.name;
+  }
+
+  std::unique_ptr<EvalPolicy> Make() override;
+  int batch() const override { return spec_.batch; }
+  const std::string& name() const override { return name_; }
+
+  std::unique_ptr<nn::PolicyNet> Lease() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!free_.empty()) {
+        auto net = std::move(free_.back());
+        free_.pop_back();
+        return net;
+      }
+    }
+    auto net = std::make_unique<nn::PolicyNet>(net_cfg_);
+    std::copy(params_.begin(), params_.end(), net->params());
+    return net;
+  }
+  void Return(std::unique_ptr<nn::PolicyNet> net) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    free_.push_back(std::move(net));
+  }
+  const PolicySpec& spec() const { return spec_; }
+  uint64_t NextGroupSeed() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return DeriveSeed(spec_.sample_seed, groups_++);
+  }
+
+ private:
+  PolicySpec spec_;
+  nn::PolicyNetConfig net_cfg_;
+  std::vector<float> params_;
+  uint64_t version_ = 0;
+  std::string name_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<nn::PolicyNet>> free_;
+  uint64_t groups_ = 0;
+};
+
+class NetworkEval final : public EvalPolicy {
+ public:
+  explicit NetworkEval(NetworkFactory* f) : factory_(f), net_(f->Lease()), rng_(f->NextGroupSeed()) {}
+  ~NetworkEval() override { factory_->Return(std::move(net_)); }
+
+  void Begin(const std::vector<SearchEnv*>& envs, const std::vector<uint64_t>&) override {
+    const int64_t k = static_cast<int64_t>(envs.size()), hidden = net_->config().lstm_hidden;
+    h_.assign(k * hidden, 0.0f);
+    c_.assign(k * hidden, 0.0f);
+    start_.assign(k, 1);
+  }
+
+  void Act(const std::vector<SearchEnv*>& envs, std::vector<int>* actions) override {
+    // The evaluation's thread pool already uses every core: no OpenMP teams inside.
+    omp_set_num_threads(1);
+    const int64_t k = static_cast<int64_t>(envs.size()), s = net_->config().image_size;
+    const int64_t plane = s * s, v = net_->config().action_vector_size;
+    obs_.resize(k * 3 * plane);
+    vec_.resize(k * v);
+    for (int64_t i = 0; i < k; ++i) {
+      const Observation& o = envs[i]->observation();
+      if (o.size != s) throw ConfigError("observation size " + std::to_string(o.size) + " != network.image_size " + std::to_string(s));
+      std::copy(o.depth.begin(), o.depth.end(), obs_.begin() + (i * 3 + 0) * plane);
+      std::copy(o.local_map.begin(), o.local_map.end(), obs_.begin() + (i * 3 + 1) * plane);
+      std::copy(o.global_map.begin(), o.global_map.end(), obs_.begin() + (i * 3 + 2) * plane);
+      std::copy(o.action_vector.begin(), o.action_vector.begin() + v, vec_.begin() + i * v);
+    }
+    act_.resize(k);
+    logp_.resize(k);
+    value_.resize(k);
+    nn::PolicyNet::ActInput in;
+    in.obs = nn::PackedObs(obs_.data(), vec_.data(), s);
+    in.episode_start = start_.data();
+    in.h = h_.data();
+    in.c = c_.data();
+    in.k = k;
+    nn::PolicyNet::ActOutput out;
+    out.h = h_.data();
+    out.c = c_.data();
+    out.action = act_.data();
+    out.logp = logp_.data();
+    out.value = value_.data();
+    net_->Act(in, out, factory_->spec().sample ? nn::ActMode::kSample : nn::ActMode::kGreedy, &rng_);
+    std::fill(start_.begin(), start_.end(), 0);
+    for (int64_t i = 0; i < k; ++i) (*actions)[i] = act_[i];
+  }
+
+ private:
+  NetworkFactory* factory_;
+  std::unique_ptr<nn::PolicyNet> net_;
+  Rng rng_;
+  std::vector<float> h_, c_, vec_, logp_, value_;
+  std::vector<uint8_t> obs_, start_;
+  std::vector<int32_t> act_;
+};
+
+std::unique_ptr<EvalPolicy> NetworkFactory::Make() { return std::make_unique<NetworkEval>(this); }
+
+}  // namespace
+
+std::unique_ptr<PolicyFactory> MakePolicyFactory(const PolicySpec& spec, const RunConfig& cfg) {
+  if (spec.policy.empty()) throw ConfigError("--policy: give random, greedy or a checkpoint path");
+  if (spec.policy == "random") return std::make_unique<SimpleFactory<RandomEval>>(spec.name.empty() ? "random" : spec.name);
+  if (spec.policy == "greedy") return std::make_unique<SimpleFactory<GreedyEval>>(spec.name.empty() ? "greedy" : spec.name);
+  if (spec.batch < 1 || spec.batch > 256) throw ConfigError("--batch " + std::to_string(spec.batch) + " is out of range: allowed 1 .. 256");
+  return std::make_unique<NetworkFactory>(spec, cfg);
+}
+
+}  // namespace qs

@@ -1,0 +1,100 @@
+// qs-eval: evaluates random, greedy or a policy checkpoint over seeded episodes (thesis ch. 5),
+// and compares evaluations with the thesis's significance tests. See docs/evaluation.md.
+//
+//   qs-eval --policy greedy --scenario multi-room --episodes 200 [--seed-base S] [--out DIR] [--threads N]
+//   qs-eval compare DIR... [--out DIR]
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <thread>
+
+#include "actor/eval/eval_command.h"
+#include "actor/eval/results_io.h"
+#include "actor/world/scenario.h"
+#include "common/cli.h"
+#include "common/error.h"
+
+namespace qs {
+namespace {
+
+int Main(int argc, char** argv) {
+  CommandLine cli("qs-eval",
+                  "Evaluates a policy over seeded episodes of the full budget (CSV, JSON, markdown, plots, video);\n"
+                  "`qs-eval compare DIR...` puts evaluations side by side with the significance tests.");
+  cli.AddFlag("--policy", "P", "random | greedy | path to a policy weights file (PolicyWeights)");
+  cli.AddFlag("--scenario", "NAME", "single-room | multi-room | varying-doorway (default: the config's)");
+  cli.AddFlag("--episodes", "N", "episodes (one world seed each)", "200");
+  cli.AddFlag("--seed-base", "S", "first world seed (default: seeds.eval_base); the same for every method");
+  cli.AddFlag("--out", "DIR", "output folder (evaluate: results in DIR/<method>-<scenario>/; compare: optional)");
+  cli.AddFlag("--threads", "N", "threads (default: all cores)");
+  cli.AddFlag("--name", "NAME", "method name in tables and the folder name (default: random, greedy, checkpoint file stem)");
+  cli.AddFlag("--batch", "K", "network: envs per batched Act call", "8");
+  cli.AddFlag("--media", "N", "trajectory figure and MP4 video for the first N episodes", "1");
+  cli.AddSwitch("--sample", "network: sample actions from the policy instead of taking the argmax");
+  cli.AddFlag("--sample-seed", "S", "network: seed of the sampling streams", "1");
+  cli.AddSwitch("--no-plots", "skip the gnuplot figures");
+  cli.AddRunConfigFlags();
+  cli.Parse(argc, argv);
+  if (cli.help()) {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  const auto& pos = cli.positional();
+  std::vector<std::string> warnings;
+  if (!pos.empty()) {
+    if (pos[0] != "compare") throw ConfigError("unknown command '" + pos[0] + "' (the only command is compare; see --help)");
+    if (cli.Has("--policy")) throw ConfigError("compare takes result folders, not --policy");
+    CompareOptions c;
+    c.dirs.assign(pos.begin() + 1, pos.end());
+    if (cli.Has("--out")) c.out = cli.Get("--out");
+    c.plots = !cli.GetSwitch("--no-plots");
+    std::cout << Compare(c, &warnings);
+    if (!c.out.empty()) std::printf("\nwrote %s/{compare.md,tests.csv,*_entropy.png,*_success.png}\n", c.out.c_str());
+  } else {
+    if (!cli.Has("--policy")) throw ConfigError("--policy: required (random, greedy or a checkpoint path; see --help)");
+    EvaluateOptions o;
+    o.config = cli.LoadRunConfig();
+    if (cli.Has("--scenario")) {
+      const std::string s = cli.Get("--scenario");
+      ScenarioPreset(s);  // ConfigError naming the presets if unknown
+      o.config.mutable_scenario()->set_preset(s);
+    } else if (!o.config.scenario().has_preset() && !o.config.scenario().has_n_rooms()) {
+      throw ConfigError("--scenario: required (single-room, multi-room or varying-doorway) unless the config sets one");
+    }
+    o.policy.policy = cli.Get("--policy");
+    o.policy.sample = cli.GetSwitch("--sample");
+    o.policy.sample_seed = cli.GetU64("--sample-seed");
+    o.policy.batch = cli.GetInt("--batch");
+    if (cli.Has("--name")) o.policy.name = cli.Get("--name");
+    o.episodes = cli.GetInt("--episodes");
+    if (cli.Has("--seed-base")) {
+      o.seed_base = cli.GetU64("--seed-base");
+    }
+    o.threads = cli.Has("--threads") ? cli.GetInt("--threads") : std::max(1u, std::thread::hardware_concurrency());
+    if (cli.Has("--out")) o.out = cli.Get("--out");
+    o.media_episodes = cli.GetInt("--media");
+    o.plots = !cli.GetSwitch("--no-plots");
+    o.progress = ::isatty(STDERR_FILENO) != 0;
+    const EvaluateResult r = Evaluate(o);
+    std::cout << FormatTable({r.summary});
+    std::printf("\n%d episodes in %.1f s (%.2f episodes/s, %d threads); wrote %s/\n", o.episodes, r.wall_seconds,
+                o.episodes / std::max(1e-9, r.wall_seconds), o.threads, r.dir.c_str());
+    warnings = r.warnings;
+  }
+  for (const auto& w : warnings) std::fprintf(stderr, "qs-eval: warning: %s\n", w.c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace qs
+
+int main(int argc, char** argv) {
+  try {
+    return qs::Main(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "qs-eval: %s\n", e.what());
+    return 1;
+  }
+}

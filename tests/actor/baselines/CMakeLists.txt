@@ -1,0 +1,2 @@
+qs_add_test(test_actor_baselines baselines_test.cpp)
+target_link_libraries(test_actor_baselines PRIVATE qs_actor)

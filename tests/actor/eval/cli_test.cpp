@@ -1,0 +1,124 @@
+// qs-eval's bad-input handling, through real runs of the built binary: one line on stderr,
+// a non-zero exit, no result folder left behind. And a network checkpoint that does run.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "actor/eval/results_io.h"
+#include "common/nn/policy_net.h"
+#include "common/nn/weights_io.h"
+
+namespace qs {
+namespace {
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int code = -1;
+  std::string err;
+};
+
+Outcome RunEval(const std::string& args, const fs::path& tmp) {
+  const std::string err_file = (tmp / "stderr.txt").string();
+  const std::string cmd = std::string(QS_EVAL_BINARY) + " " + args + " > /dev/null 2> " + err_file;
+  const int status = std::system(cmd.c_str());
+  Outcome o;
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.err = ReadTextFile(err_file);
+  return o;
+}
+
+class EvalCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp_ = fs::temp_directory_path() / ("qs_eval_cli_" + std::to_string(::getpid()));
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+  }
+  void TearDown() override { fs::remove_all(tmp_); }
+
+  // Expects failure with one line naming `needle`, and no results under out/.
+  void ExpectError(const std::string& args, const std::string& needle) {
+    const Outcome o = RunEval(args + " --out " + (tmp_ / "out").string(), tmp_);
+    EXPECT_NE(o.code, 0) << args;
+    EXPECT_NE(o.err.find(needle), std::string::npos) << args << "\n" << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_TRUE(!fs::exists(tmp_ / "out") || fs::is_empty(tmp_ / "out")) << args;
+  }
+
+  static std::string Short() { return " --episodes 2 --set env.max_steps=4 --media 0 --no-plots --threads 1"; }
+
+  // A tiny network (fast) and the --set flags that describe it.
+  std::string TinyCheckpoint(const std::string& name) {
+    NetworkConfig cfg;
+    cfg.set_conv1_channels(2);
+    cfg.set_conv2_channels(2);
+    cfg.set_conv3_channels(2);
+    cfg.set_encoder_features(8);
+    cfg.set_action_features(4);
+    cfg.set_lstm_hidden(8);
+    cfg.set_head_hidden(4);
+    nn::PolicyNet net(nn::FromProto(cfg));
+    const std::string path = (tmp_ / name).string();
+    nn::SaveWeightsFile(path, nn::ToWeightsProto(net, 7));
+    return path;
+  }
+  static std::string TinyFlags() {
+    return " --set network.conv1_channels=2 --set network.conv2_channels=2 --set network.conv3_channels=2"
+           " --set network.encoder_features=8 --set network.action_features=4 --set network.lstm_hidden=8"
+           " --set network.head_hidden=4";
+  }
+
+  fs::path tmp_;
+};
+
+TEST_F(EvalCli, UnknownPolicy) { ExpectError("--policy gredy --scenario multi-room" + Short(), "--policy gredy"); }
+TEST_F(EvalCli, UnknownScenario) { ExpectError("--policy greedy --scenario two-rooms" + Short(), "two-rooms"); }
+TEST_F(EvalCli, MissingPolicy) { ExpectError("--scenario multi-room" + Short(), "--policy"); }
+TEST_F(EvalCli, UnknownFlag) { ExpectError("--policy greedy --scenario multi-room --episode 3", "--episode"); }
+TEST_F(EvalCli, SeedsOutsideTheEvaluationRange) { ExpectError("--policy random --scenario multi-room --seed-base 100000" + Short(), "evaluation seed range"); }
+TEST_F(EvalCli, UnknownCommand) { ExpectError("comapre a b", "comapre"); }
+
+TEST_F(EvalCli, TruncatedCheckpoint) {
+  const std::string good = TinyCheckpoint("good.pb");
+  const std::string text = ReadTextFile(good);
+  WriteTextFile((tmp_ / "cut.pb").string(), text.substr(0, text.size() / 2));
+  ExpectError("--policy " + (tmp_ / "cut.pb").string() + " --scenario multi-room" + TinyFlags() + Short(), "cut.pb");
+}
+
+TEST_F(EvalCli, GarbageCheckpoint) {
+  WriteTextFile((tmp_ / "junk.pb").string(), "this is not a protobuf \xff\xff\xff\xff");
+  ExpectError("--policy " + (tmp_ / "junk.pb").string() + " --scenario multi-room" + Short(), "junk.pb");
+}
+
+TEST_F(EvalCli, CheckpointOfAnotherLayout) {
+  // Tiny weights, but the run config describes the thesis network.
+  const std::string path = TinyCheckpoint("tiny.pb");
+  ExpectError("--policy " + path + " --scenario multi-room" + Short(), "does not fit the network");
+}
+
+TEST_F(EvalCli, UnwritableOutputFolder) {
+  WriteTextFile((tmp_ / "afile").string(), "");
+  const Outcome o = RunEval("--policy random --scenario multi-room" + Short() + " --out " + (tmp_ / "afile" / "x").string(), tmp_);
+  EXPECT_NE(o.code, 0);
+  EXPECT_NE(o.err.find("output folder"), std::string::npos) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+}
+
+TEST_F(EvalCli, CompareOfAFolderWithoutResults) {
+  fs::create_directories(tmp_ / "empty");
+  ExpectError("compare " + (tmp_ / "empty").string(), "summary.json");
+}
+
+TEST_F(EvalCli, CheckpointRuns) {
+  const std::string path = TinyCheckpoint("tiny.pb");
+  const Outcome o = RunEval("--policy " + path + " --scenario single-room" + TinyFlags() + Short() + " --out " + (tmp_ / "out").string(), tmp_);
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(ReadEpisodesCsv((tmp_ / "out" / "tiny-single-room" / "episodes.csv").string()).size(), 2u);
+}
+
+}  // namespace
+}  // namespace qs
