@@ -1,11 +1,11 @@
 # qs-bench: benchmarks for both roles (deploy/bench), JSON lines.
-add_executable(qs-bench bench/main.cpp bench/env_bench.cpp bench/nn_bench.cpp)
+add_executable(qs-bench bench/main.cpp bench/env_bench.cpp bench/nn_bench.cpp bench/transport_bench.cpp)
 target_include_directories(qs-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs-bench PRIVATE qs_actor qs_learner)
 
 # In-process training (envs + network + PPO in one process) and qs-train on top of it.
-add_library(qs_train STATIC train/rollout_collector.cpp train/in_process_trainer.cpp)
+add_library(qs_train STATIC train/in_process_trainer.cpp)
 target_include_directories(qs_train PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(qs_train PUBLIC qs_actor qs_learner)
+target_link_libraries(qs_train PUBLIC qs_actor_service)
 add_executable(qs-train train/qs_train.cpp)
 target_link_libraries(qs-train PRIVATE qs_train)

@@ -1,5 +1,6 @@
 # qs_learner: PPO (rollout batch, GAE, minibatches, losses), optimiser, checkpoints, the service.
 add_library(qs_learner STATIC
+  checkpoint_store.cpp
   optim/adam.cpp
   optim/grad_clip.cpp
   ppo/rollout_batch.cpp
@@ -7,6 +8,8 @@ add_library(qs_learner STATIC
   ppo/minibatch.cpp
   ppo/ppo_loss.cpp
   ppo/ppo_config.cpp
-  ppo/ppo_updater.cpp)
+  ppo/ppo_updater.cpp
+  ppo/rollout_chunk.cpp)
 target_include_directories(qs_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs_learner PUBLIC qs_common)
+add_subdirectory(service)

@@ -15,4 +15,6 @@ target_sources(qs_common PRIVATE
   transport_config.cpp
   participant.cpp
   envelope_endpoint.cpp
+  signal_shutdown.cpp
+  transport_flags.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profiles.cpp)

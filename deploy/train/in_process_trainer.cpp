@@ -14,7 +14,7 @@
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
-#include "deploy/train/rollout_collector.h"
+#include "actor/service/rollout_collector.h"
 #include "learner/ppo/ppo_config.h"
 #include "learner/ppo/ppo_updater.h"
 

@@ -1,4 +1,4 @@
-#include "deploy/train/rollout_collector.h"
+#include "actor/service/rollout_collector.h"
 
 #include <algorithm>
 #include <cstring>
@@ -21,6 +21,7 @@ RolloutCollector::RolloutCollector(BatchedEnv* envs, nn::PolicyNet* net, uint64_
   h_.assign(static_cast<size_t>(k_) * h_size_, 0.0f);
   c_.assign(h_.size(), 0.0f);
   running_.assign(k_, Running{});
+  for (int e = 0; e < k_; ++e) running_[e].poses.push_back(envs->env(e).pose());
   av_.resize(static_cast<size_t>(k_) * v_);
   actions_.resize(k_);
   logp_.resize(k_);
@@ -120,6 +121,7 @@ void RolloutCollector::Collect(RolloutBatch* batch, std::vector<EpisodeRecord>* 
       run.invalid += res.info.invalid;
       ++run.steps;
       if (res.info.success && run.success_step < 0) run.success_step = run.steps;
+      run.poses.push_back(res.info.pose);
       start_[e] = 0;
       if (res.terminated || res.truncated) {
         EpisodeRecord rec;
@@ -131,8 +133,10 @@ void RolloutCollector::Collect(RolloutBatch* batch, std::vector<EpisodeRecord>* 
         rec.success_step = run.success_step;
         rec.final_entropy = res.info.mean_entropy;
         rec.invalid_actions = run.invalid;
-        finished->push_back(rec);
+        rec.poses = std::move(run.poses);
+        finished->push_back(std::move(rec));
         run = Running{};
+        run.poses.push_back(envs_->env(e).pose());  // the new episode's start
         start_[e] = 1;
         if (res.truncated) {
           ended_truncated.push_back(e);

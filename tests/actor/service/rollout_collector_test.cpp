@@ -1,4 +1,4 @@
-#include "deploy/train/rollout_collector.h"
+#include "actor/service/rollout_collector.h"
 
 #include <gtest/gtest.h>
 
@@ -62,6 +62,7 @@ TEST(RolloutCollectorTest, FillsAWellFormedBatchAndReportsEpisodes) {
   int first_episodes = 0;
   for (const auto& ep : episodes) {
     EXPECT_EQ(ep.steps, 12);
+    EXPECT_EQ(ep.poses.size(), 13u);  // start + one per step
     EXPECT_TRUE(ep.seed == 500u + ep.env || ep.seed == 503u + ep.env) << ep.seed;
     first_episodes += ep.seed == 500u + ep.env;
     EXPECT_GT(ep.final_entropy, 0.0);

@@ -29,6 +29,7 @@ struct EpisodeRecord {
   int success_step = -1;   // step at which H_mu fell below beta, -1 if never
   double final_entropy = 1;  // H_mu at the last step
   int invalid_actions = 0;
+  std::vector<Pose> poses;  // after the reset and after every step
 };
 
 class RolloutCollector {
@@ -46,6 +47,7 @@ class RolloutCollector {
     int invalid = 0;
     int steps = 0;
     int success_step = -1;
+    std::vector<Pose> poses;
   };
   // Values of the given observations, each with its own (h, c) (copied; nothing advances).
   void Values(const std::vector<const Observation*>& obs, const std::vector<int>& envs, const std::vector<uint8_t>& starts,

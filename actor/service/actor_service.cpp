@@ -1,0 +1,204 @@
+#include "actor/service/actor_service.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <memory>
+
+#include "actor/env/batched_env.h"
+#include "actor/service/rollout_collector.h"
+#include "actor/world/scenario.h"
+#include "common/config.h"
+#include "common/nn/network_config.h"
+#include "common/nn/weights_io.h"
+#include "common/transport/reader.h"
+#include "common/transport/writer.h"
+#include "learner/ppo/rollout_chunk.h"
+#include "proto/episode.pb.h"
+#include "proto/status.pb.h"
+
+namespace qs {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+std::string HostName() {
+  char buf[256] = {0};
+  return gethostname(buf, sizeof(buf) - 1) == 0 ? std::string(buf) : std::string("unknown");
+}
+
+// Takes every available weights message and loads the newest one that fits the network.
+// Returns true if the net changed.
+bool TakeNewestWeights(Reader<PolicyWeights>& reader, nn::PolicyNet* net, uint64_t* version, bool* have) {
+  std::vector<Received<PolicyWeights>> got;
+  reader.TakeAvailable(&got, 64);
+  bool changed = false;
+  for (auto it = got.rbegin(); it != got.rend(); ++it) {
+    if (*have && it->message.version() <= *version) break;
+    try {
+      *version = nn::LoadWeightsProto(it->message, net);
+      *have = true;
+      changed = true;
+      break;
+    } catch (const std::exception& e) {
+      spdlog::warn("ignoring weights version {} from {}: {}", it->message.version(), it->source, e.what());
+    }
+  }
+  return changed;
+}
+
+}  // namespace
+
+uint64_t ActorSeedBase(const SeedConfig& seeds, uint32_t actor_id) {
+  return seeds.train_base() + (static_cast<uint64_t>(actor_id) << 32);
+}
+
+ActorService::ActorService(const ActorOptions& options, const TransportConfig& transport, Participant* participant)
+    : opt_(options), transport_(transport), participant_(participant) {
+  RequireRange("--envs", opt_.envs, 1, 1024);
+  RequireRange("--threads", opt_.threads, 1, 256);
+  RequireRange("--actor-id", static_cast<int64_t>(opt_.actor_id), int64_t{0}, int64_t{1000000});
+}
+
+void ActorService::Run() {
+  const auto start = Clock::now();
+  const std::string source = "actor-" + std::to_string(opt_.actor_id);
+  Reader<RunConfig> run_reader(*participant_, kRunTopic, opt_.run_id, transport_);
+  Reader<PolicyWeights> weights_reader(*participant_, kWeightsTopic, opt_.run_id, transport_);
+  Writer<Heartbeat> status(*participant_, kStatusTopic, opt_.run_id, source, transport_);
+
+  Heartbeat hb;
+  hb.set_run_id(opt_.run_id);
+  ActorStatus* st = hb.mutable_actor();
+  st->set_actor_id(opt_.actor_id);
+  st->set_host(HostName());
+  st->set_pid(getpid());
+  st->set_envs(opt_.envs);
+  auto beat = [&](ProcessState state) {
+    st->set_state(state);
+    st->set_uptime_s(Seconds(start, Clock::now()));
+    status.Write(hb);
+  };
+
+  // 1. The run's configuration and the first weights, waiting quietly for a learner.
+  spdlog::info("{} waiting for the learner of run '{}'", source, opt_.run_id);
+  RunConfig cfg;
+  {
+    std::vector<Received<RunConfig>> got;
+    while (got.empty()) {
+      beat(STATE_WAITING);
+      if (run_reader.Take(&got, std::chrono::seconds(1)) == WaitResult::kShutdown) return;
+    }
+    cfg = got.back().message;
+  }
+  const ScenarioConfig scenario = ResolveScenario(cfg.scenario());
+  const nn::PolicyNetConfig net_cfg = nn::FromProto(cfg.network());
+  nn::PolicyNet net(net_cfg);
+  uint64_t version = 0;
+  bool have_weights = false;
+  while (!have_weights) {
+    beat(STATE_WAITING);
+    if (participant_->shutdown_requested()) return;
+    if (!TakeNewestWeights(weights_reader, &net, &version, &have_weights)) {
+      // Wait for the next sample without taking it (TakeNewestWeights takes).
+      if (weights_reader.endpoint().Wait(std::chrono::seconds(1)) == WaitResult::kShutdown) return;
+    }
+  }
+  spdlog::info("{} joined run '{}' at policy version {}: {} envs of {}", source, opt_.run_id, version, opt_.envs,
+               scenario.has_preset() ? scenario.preset() : "custom");
+
+  // 2. Envs, collector, writers.
+  const int64_t L = cfg.ppo().seq_len();
+  BatchedEnv envs(scenario, cfg.env(), opt_.envs, ActorSeedBase(cfg.seeds(), opt_.actor_id), opt_.threads - 1);
+  RolloutCollector collector(&envs, &net, DeriveSeed(cfg.ppo().seed(), 0x1000 + opt_.actor_id));
+  RolloutBatch batch;
+  batch.Allocate(opt_.envs, L, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.lstm_hidden);
+  Writer<RolloutChunk> chunks(*participant_, kRolloutTopic, opt_.run_id, source, transport_);
+  Writer<EpisodeSummary> episodes(*participant_, kEpisodeTopic, opt_.run_id, source, transport_);
+  std::vector<uint64_t> chunk_index(opt_.envs, 0), episode_id(opt_.envs, 0);
+  std::vector<EpisodeRecord> finished;
+  RolloutChunk chunk;
+  int64_t env_steps = 0;
+  uint64_t episodes_done = 0;
+  auto last_beat = Clock::now();
+  int64_t steps_at_beat = 0;
+
+  // 3. Act and publish until shutdown.
+  while (!participant_->shutdown_requested()) {
+    // No learner reading chunks (it stopped, crashed or is restarting): wait quietly instead of
+    // producing experience nobody will train on.
+    if (chunks.matched_readers() == 0) {
+      spdlog::info("{}: no learner is reading; waiting", source);
+      while (chunks.matched_readers() == 0) {
+        beat(STATE_WAITING);
+        if (!chunks.WaitForReaders(1, std::chrono::seconds(1)) && participant_->shutdown_requested()) return;
+      }
+      spdlog::info("{}: a learner is back", source);
+    }
+    TakeNewestWeights(weights_reader, &net, &version, &have_weights);
+    const uint64_t acting_version = version;
+    finished.clear();
+    collector.Collect(&batch, &finished);
+    env_steps += opt_.envs * L;
+    for (int e = 0; e < opt_.envs; ++e) {
+      ChunkFromBatchRow(batch, e, &chunk);
+      chunk.set_run_id(opt_.run_id);
+      chunk.set_actor_id(opt_.actor_id);
+      chunk.set_env_id(e);
+      chunk.set_chunk_index(chunk_index[e]++);
+      chunk.set_policy_version(acting_version);
+      for (int64_t t = 0; t < L; ++t) {
+        const int64_t r = batch.row(e, t);
+        if (t > 0 && batch.episode_start[r]) ++episode_id[e];
+        chunk.add_episode_ids(episode_id[e]);
+      }
+      if (batch.terminated[batch.row(e, L - 1)] || batch.truncated[batch.row(e, L - 1)]) ++episode_id[e];
+      while (!chunks.Write(chunk)) {  // queue full: the learner is busy or gone; wait, never drop
+        if (participant_->shutdown_requested()) return;
+        beat(STATE_WAITING);
+      }
+      ++chunks_sent_;
+    }
+    for (const EpisodeRecord& rec : finished) {
+      EpisodeSummary s;
+      s.set_run_id(opt_.run_id);
+      s.set_actor_id(opt_.actor_id);
+      s.set_env_id(rec.env);
+      s.set_seed(rec.seed);
+      s.set_policy_version(acting_version);
+      s.set_steps(rec.steps);
+      s.set_episode_return(static_cast<float>(rec.episode_return));
+      s.set_success(rec.success);
+      s.set_success_step(rec.success_step);
+      s.set_final_entropy(static_cast<float>(rec.final_entropy));
+      s.set_invalid_actions(rec.invalid_actions);
+      for (const Pose& p : rec.poses) {
+        PoseSample* ps = s.add_poses();
+        ps->set_x(p.position.x());
+        ps->set_y(p.position.y());
+        ps->set_z(p.position.z());
+        ps->set_yaw(p.yaw);
+      }
+      episodes.Write(s);  // keep-last history: a slow monitor may miss old summaries, by design
+      ++episodes_done;
+    }
+    const auto now = Clock::now();
+    if (Seconds(last_beat, now) >= transport_.heartbeat_period_s()) {
+      st->set_steps_per_s(static_cast<float>((env_steps - steps_at_beat) / std::max(1e-9, Seconds(last_beat, now))));
+      st->set_env_steps(env_steps);
+      st->set_policy_version(version);
+      st->set_chunks_sent(chunks_sent_);
+      st->set_episodes_done(episodes_done);
+      beat(STATE_RUNNING);
+      last_beat = now;
+      steps_at_beat = env_steps;
+    }
+  }
+  beat(STATE_STOPPING);
+  chunks.WaitForAcks(std::chrono::seconds(2));
+}
+
+}  // namespace qs

@@ -1,0 +1,52 @@
+// qs-actor: one actor process with K environments; joins a run by id (actor/service/actor_service.h).
+#include <unistd.h>
+
+#include <iostream>
+
+#include "actor/service/actor_service.h"
+#include "common/cli.h"
+#include "common/error.h"
+#include "common/logging.h"
+#include "common/transport/signal_shutdown.h"
+#include "common/transport/transport_config.h"
+#include "common/transport/transport_flags.h"
+
+namespace qs {
+namespace {
+
+int Main(int argc, char** argv) {
+  SignalShutdown signals;  // first: every later thread inherits the blocked SIGINT/SIGTERM
+  CommandLine cli("qs-actor", "Joins run NAME over DDS: plays K envs with the learner's latest weights, streams chunks.");
+  cli.AddFlag("--run", "NAME", "run id to join (the learner's run_id)");
+  cli.AddFlag("--actor-id", "N", "this actor's id; seeds its worlds (distinct per actor)", "0");
+  cli.AddFlag("--envs", "K", "environments in this process", "4");
+  cli.AddFlag("--threads", "N", "env-stepping threads", "1");
+  cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
+  AddTransportFlags(&cli);
+  cli.Parse(argc, argv);
+  if (cli.help()) {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  if (!cli.Has("--run")) throw ConfigError("--run: required (the run id to join)");
+  ActorOptions opt;
+  opt.run_id = cli.Get("--run");
+  ValidateRunId(opt.run_id, "--run");
+  opt.actor_id = static_cast<uint32_t>(cli.GetU64("--actor-id"));
+  opt.envs = cli.GetInt("--envs");
+  opt.threads = cli.GetInt("--threads");
+  SetupLogging("actor-" + std::to_string(opt.actor_id), cli.Get("--log-level"));
+  TransportConfig transport;
+  ApplyTransportFlags(cli, &transport);
+  Participant participant(transport, "qs-actor-" + std::to_string(opt.actor_id));
+  signals.Attach(&participant);
+  ActorService service(opt, transport, &participant);
+  service.Run();
+  spdlog::info("stopped after {} chunks", service.chunks_sent());
+  return 0;
+}
+
+}  // namespace
+}  // namespace qs
+
+int main(int argc, char** argv) { return qs::RunMain("qs-actor", qs::Main, argc, argv); }

@@ -1,0 +1,41 @@
+// RolloutChunk (proto/rollout.proto) <-> RolloutBatch rows, and the learner's check of chunks.
+//
+// A chunk is L consecutive steps of one env: exactly one row of a RolloutBatch whose steps and
+// seq_len are both L. The actor collects a K x L batch and publishes one chunk per row; the
+// learner validates each chunk and copies accepted ones into the rows of its own batch
+// (chunks_per_batch x L), computing GAE per row with the chunk's bootstrap value.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "learner/ppo/rollout_batch.h"
+#include "proto/rollout.pb.h"
+
+namespace qs {
+
+// Why the learner refused a chunk (counted per reason in TrainingMetrics.dropped).
+enum class ChunkProblem { kNone, kWrongRun, kBadShape, kNonFinite, kBadValue };
+const char* ChunkProblemName(ChunkProblem p);
+
+// The shape every accepted chunk must have (the learner's network and run).
+struct ChunkShape {
+  std::string run_id;
+  int64_t steps = 0;               // L
+  int64_t image_size = 0;          // S
+  int64_t action_vector_size = 0;  // V
+  int64_t hidden = 0;              // H
+  int64_t n_actions = 0;
+};
+
+// Row e of batch (batch.steps == batch.seq_len) as a chunk; the caller sets ids and version.
+void ChunkFromBatchRow(const RolloutBatch& batch, int64_t e, RolloutChunk* chunk);
+
+// kNone if the chunk can be trained on; otherwise the first problem, with detail (for logs).
+ChunkProblem CheckChunk(const RolloutChunk& chunk, const ChunkShape& shape, std::string* detail);
+
+// Copies a chunk that passed CheckChunk into row `row` of batch (Allocate()d with steps and
+// seq_len equal to the chunk's L).
+void CopyChunkToBatchRow(const RolloutChunk& chunk, int64_t row, RolloutBatch* batch);
+
+}  // namespace qs

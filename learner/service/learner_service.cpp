@@ -1,0 +1,264 @@
+#include "learner/service/learner_service.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "common/config.h"
+#include "common/error.h"
+#include "common/nn/network_config.h"
+#include "common/nn/policy_net.h"
+#include "common/nn/weights_io.h"
+#include "common/transport/reader.h"
+#include "common/transport/transport_config.h"
+#include "common/transport/writer.h"
+#include "learner/ppo/ppo_config.h"
+#include "learner/ppo/ppo_updater.h"
+#include "learner/ppo/rollout_chunk.h"
+#include "proto/episode.pb.h"
+#include "proto/metrics.pb.h"
+#include "proto/status.pb.h"
+
+namespace qs {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+std::string HostName() {
+  char buf[256] = {0};
+  return gethostname(buf, sizeof(buf) - 1) == 0 ? std::string(buf) : std::string("unknown");
+}
+
+// Episodes that ended since the last metrics message.
+struct EpisodeWindow {
+  uint32_t n = 0;
+  double ret = 0, success = 0, entropy = 0, invalid = 0, steps = 0;
+  void Add(const EpisodeSummary& s) {
+    ++n;
+    ret += s.episode_return();
+    success += s.success();
+    entropy += s.final_entropy();
+    invalid += s.invalid_actions();
+    steps += s.steps();
+  }
+  void Fill(EpisodeStats* out) const {
+    out->set_episodes(n);
+    if (n == 0) return;
+    out->set_mean_return(static_cast<float>(ret / n));
+    out->set_success_rate(static_cast<float>(success / n));
+    out->set_mean_final_entropy(static_cast<float>(entropy / n));
+    out->set_mean_invalid_actions(static_cast<float>(invalid / n));
+    out->set_mean_steps(static_cast<float>(steps / n));
+  }
+};
+
+std::string MetricsJson(const TrainingMetrics& m) {
+  std::ostringstream os;
+  os.precision(6);
+  const auto& e = m.episodes();
+  const auto& d = m.dropped();
+  os << "{\"update\": " << m.update() << ", \"policy_version\": " << m.policy_version() << ", \"env_steps\": " << m.env_steps()
+     << ", \"wall_time_s\": " << m.wall_time_s() << ", \"loss\": " << m.loss() << ", \"policy_loss\": " << m.policy_loss()
+     << ", \"value_loss\": " << m.value_loss() << ", \"entropy\": " << m.entropy() << ", \"approx_kl\": " << m.approx_kl()
+     << ", \"clip_fraction\": " << m.clip_fraction() << ", \"explained_variance\": " << m.explained_variance()
+     << ", \"learning_rate\": " << m.learning_rate() << ", \"grad_norm\": " << m.grad_norm()
+     << ", \"samples_per_s\": " << m.samples_per_s() << ", \"env_steps_per_s\": " << m.env_steps_per_s()
+     << ", \"mean_policy_lag\": " << m.mean_policy_lag() << ", \"max_policy_lag\": " << m.max_policy_lag()
+     << ", \"episodes\": " << e.episodes() << ", \"mean_return\": " << e.mean_return() << ", \"success_rate\": " << e.success_rate()
+     << ", \"mean_final_entropy\": " << e.mean_final_entropy() << ", \"mean_invalid_actions\": " << e.mean_invalid_actions()
+     << ", \"actors_alive\": " << m.actors_alive() << ", \"dropped\": {\"unparsable\": " << d.unparsable()
+     << ", \"wrong_run\": " << d.wrong_run() << ", \"bad_shape\": " << d.bad_shape() << ", \"non_finite\": " << d.non_finite()
+     << ", \"bad_value\": " << d.bad_value() << ", \"stale\": " << d.stale() << ", \"lost\": " << d.lost() << "}}";
+  return os.str();
+}
+
+}  // namespace
+
+LearnerService::LearnerService(const LearnerOptions& options, Participant* participant)
+    : opt_(options), participant_(participant) {
+  ValidateRunId(opt_.config.run_id());
+  ValidatePpo(opt_.config.ppo());
+  ValidateTransport(opt_.config.transport());
+  nn::FromProto(opt_.config.network());
+  RequireRange("--checkpoint-every", opt_.checkpoint_every, 1, 1000000);
+}
+
+int64_t LearnerService::Run() {
+  const RunConfig& cfg = opt_.config;
+  const TransportConfig& tc = cfg.transport();
+  const PpoConfig& ppo = cfg.ppo();
+  const std::string& run = cfg.run_id();
+  const auto start = Clock::now();
+
+  std::error_code ec;
+  std::filesystem::create_directories(opt_.run_dir + "/checkpoints", ec);
+  if (ec) throw IoError("cannot create " + opt_.run_dir + "/checkpoints: " + ec.message());
+  {
+    std::ofstream out(opt_.run_dir + "/config.pbtxt");
+    out << ToTextConfig(cfg);
+    if (!out) throw IoError("cannot write " + opt_.run_dir + "/config.pbtxt");
+  }
+  std::ofstream metrics_log(opt_.run_dir + "/metrics.jsonl", std::ios::app);
+  if (!metrics_log) throw IoError("cannot write " + opt_.run_dir + "/metrics.jsonl");
+  const std::string weights_path = opt_.run_dir + "/checkpoints/weights.pb";
+
+  const nn::PolicyNetConfig net_cfg = nn::FromProto(cfg.network());
+  nn::PolicyNet net(net_cfg);
+  PpoUpdater updater(ppo, &net);
+
+  Writer<RunConfig> run_writer(*participant_, kRunTopic, run, "learner", tc);
+  Writer<PolicyWeights> weights_writer(*participant_, kWeightsTopic, run, "learner", tc);
+  Writer<TrainingMetrics> metrics_writer(*participant_, kMetricsTopic, run, "learner", tc);
+  Writer<Heartbeat> status_writer(*participant_, kStatusTopic, run, "learner", tc);
+  Reader<RolloutChunk> chunk_reader(*participant_, kRolloutTopic, run, tc);
+  Reader<EpisodeSummary> episode_reader(*participant_, kEpisodeTopic, run, tc);
+  Reader<Heartbeat> status_reader(*participant_, kStatusTopic, run, tc);
+  run_writer.Write(cfg);
+  weights_writer.Write(nn::ToWeightsProto(net, updater.version()));
+  spdlog::info("run '{}': published config and weights v{}; waiting for chunks", run, updater.version());
+
+  const int64_t L = ppo.seq_len();
+  const int64_t rows = static_cast<int64_t>(ppo.n_envs()) * ppo.n_steps() / L;
+  RolloutBatch batch;
+  batch.Allocate(rows, L, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.lstm_hidden);
+  const ChunkShape shape{run, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.lstm_hidden, net_cfg.n_actions};
+
+  TrainingMetrics metrics;
+  DroppedChunks& dropped = *metrics.mutable_dropped();
+  EpisodeWindow window;
+  std::map<std::pair<uint32_t, uint32_t>, uint64_t> next_chunk;  // (actor, env) -> expected index
+  std::map<uint32_t, Clock::time_point> actor_seen;
+  int64_t filled = 0, update = 0;
+  double lag_sum = 0;
+  uint32_t lag_max = 0;
+  auto last_beat = Clock::now() - std::chrono::hours(1);
+  auto last_update_end = start;
+  int64_t steps_at_last_update = 0;
+  std::vector<Received<RolloutChunk>> chunks;
+  std::vector<Received<EpisodeSummary>> eps;
+  std::vector<Received<Heartbeat>> beats;
+  std::string detail;
+
+  auto heartbeat = [&](ProcessState state) {
+    Heartbeat hb;
+    hb.set_run_id(run);
+    LearnerStatus* st = hb.mutable_learner();
+    st->set_host(HostName());
+    st->set_pid(getpid());
+    st->set_state(state);
+    st->set_policy_version(updater.version());
+    st->set_update(update);
+    st->set_env_steps(updater.env_steps());
+    st->set_env_steps_per_s(static_cast<float>(updater.env_steps() / std::max(1e-9, Seconds(start, Clock::now()))));
+    st->set_chunks_buffered(static_cast<uint32_t>(filled));
+    st->set_uptime_s(Seconds(start, Clock::now()));
+    status_writer.Write(hb);
+  };
+
+  while (updater.env_steps() < ppo.total_steps()) {
+    chunks.clear();
+    const WaitResult w = chunk_reader.Take(&chunks, std::chrono::milliseconds(500), 64);
+    if (w == WaitResult::kShutdown) break;
+    for (auto& rc : chunks) {
+      const RolloutChunk& c = rc.message;
+      const ChunkProblem problem = CheckChunk(c, shape, &detail);
+      switch (problem) {
+        case ChunkProblem::kNone: break;
+        case ChunkProblem::kWrongRun: dropped.set_wrong_run(dropped.wrong_run() + 1); break;
+        case ChunkProblem::kBadShape: dropped.set_bad_shape(dropped.bad_shape() + 1); break;
+        case ChunkProblem::kNonFinite: dropped.set_non_finite(dropped.non_finite() + 1); break;
+        case ChunkProblem::kBadValue: dropped.set_bad_value(dropped.bad_value() + 1); break;
+      }
+      if (problem != ChunkProblem::kNone) {
+        spdlog::debug("dropped chunk from {}: {} ({})", rc.source, ChunkProblemName(problem), detail);
+        continue;
+      }
+      auto& expected = next_chunk[{c.actor_id(), c.env_id()}];
+      if (c.chunk_index() > expected) dropped.set_lost(dropped.lost() + (c.chunk_index() - expected));
+      expected = c.chunk_index() + 1;
+      if (c.policy_version() > updater.version() ||
+          updater.version() - c.policy_version() > static_cast<uint64_t>(tc.max_policy_lag())) {
+        dropped.set_stale(dropped.stale() + 1);
+        continue;
+      }
+      const uint32_t lag = static_cast<uint32_t>(updater.version() - c.policy_version());
+      lag_sum += lag;
+      lag_max = std::max(lag_max, lag);
+      CopyChunkToBatchRow(c, filled++, &batch);
+      if (filled == rows) break;
+    }
+    eps.clear();
+    episode_reader.TakeAvailable(&eps, 256);
+    for (const auto& e : eps) window.Add(e.message);
+    beats.clear();
+    status_reader.TakeAvailable(&beats, 256);
+    for (const auto& b : beats) {
+      if (b.message.has_actor()) actor_seen[b.message.actor().actor_id()] = Clock::now();
+    }
+    if (Seconds(last_beat, Clock::now()) >= tc.heartbeat_period_s()) {
+      heartbeat(filled == 0 && chunks.empty() ? STATE_WAITING : STATE_RUNNING);
+      last_beat = Clock::now();
+    }
+    if (filled < rows) continue;
+
+    // A full batch: one PPO update, then the new weights and the metrics.
+    const UpdateStats s = updater.Update(batch);
+    ++update;
+    if (s.skipped) spdlog::warn("update {} skipped, weights kept: {}", update, s.skip_reason);
+    weights_writer.Write(nn::ToWeightsProto(net, updater.version()));
+    const auto now = Clock::now();
+    metrics.set_run_id(run);
+    metrics.set_update(update);
+    metrics.set_policy_version(updater.version());
+    metrics.set_env_steps(updater.env_steps());
+    metrics.set_wall_time_s(Seconds(start, now));
+    metrics.set_loss(static_cast<float>(s.loss));
+    metrics.set_policy_loss(static_cast<float>(s.policy_loss));
+    metrics.set_value_loss(static_cast<float>(s.value_loss));
+    metrics.set_entropy(static_cast<float>(s.entropy));
+    metrics.set_approx_kl(static_cast<float>(s.approx_kl));
+    metrics.set_clip_fraction(static_cast<float>(s.clip_fraction));
+    metrics.set_explained_variance(static_cast<float>(s.explained_variance));
+    metrics.set_learning_rate(static_cast<float>(s.learning_rate));
+    metrics.set_grad_norm(static_cast<float>(s.grad_norm));
+    metrics.set_samples_per_s(static_cast<float>(s.samples_per_s));
+    metrics.set_env_steps_per_s(
+        static_cast<float>((updater.env_steps() - steps_at_last_update) / std::max(1e-9, Seconds(last_update_end, now))));
+    metrics.set_mean_policy_lag(static_cast<float>(lag_sum / rows));
+    metrics.set_max_policy_lag(lag_max);
+    dropped.set_unparsable(chunk_reader.counters().unparsable + chunk_reader.counters().empty);
+    window.Fill(metrics.mutable_episodes());
+    uint32_t alive = 0;
+    for (const auto& [id, seen] : actor_seen) alive += Seconds(seen, now) < tc.liveliness_lease_s();
+    metrics.set_actors_alive(alive);
+    metrics_writer.Write(metrics);
+    metrics_log << MetricsJson(metrics) << "\n";
+    metrics_log.flush();
+    spdlog::info("update {} v{}: {} env steps, return {:.2f}, success {:.2f}, H_mu {:.3f}, {:.0f} steps/s", update,
+                 updater.version(), updater.env_steps(), metrics.episodes().mean_return(),
+                 metrics.episodes().success_rate(), metrics.episodes().mean_final_entropy(), metrics.env_steps_per_s());
+    if (update % opt_.checkpoint_every == 0) nn::SaveWeightsFile(weights_path, nn::ToWeightsProto(net, updater.version()));
+    window = EpisodeWindow{};
+    filled = 0;
+    lag_sum = 0;
+    lag_max = 0;
+    last_update_end = now;
+    steps_at_last_update = updater.env_steps();
+  }
+  heartbeat(STATE_CHECKPOINTING);
+  nn::SaveWeightsFile(weights_path, nn::ToWeightsProto(net, updater.version()));
+  heartbeat(STATE_STOPPING);
+  weights_writer.WaitForAcks(std::chrono::seconds(2));
+  metrics_writer.WaitForAcks(std::chrono::seconds(2));
+  spdlog::info("run '{}' stopped after {} updates, {} env steps; weights in {}", run, update, updater.env_steps(),
+               weights_path);
+  return update;
+}
+
+}  // namespace qs

@@ -1,0 +1,46 @@
+// The learner service (qs-learner): owns a run, trains on the chunks actors stream, broadcasts
+// weights.
+//
+//   1. publishes the RunConfig on qs/run and the initial PolicyWeights (version 0) on
+//      qs/weights (both transient-local, keep-last 1: a late actor gets the latest at once);
+//   2. takes RolloutChunks from qs/rollout, checks each (CheckChunk: run, shapes, finite, ranges)
+//      and drops chunks whose policy_version is more than transport.max_policy_lag behind,
+//      counting every drop by reason; accepted chunks fill the rows of a batch of
+//      ppo.n_envs * ppo.n_steps / ppo.seq_len chunks (16 x 512 steps by default);
+//   3. for each full batch runs PpoUpdater::Update, publishes the new weights, TrainingMetrics on
+//      qs/metrics, appends them to <run_dir>/metrics.jsonl, and saves the weights to
+//      <run_dir>/checkpoints/weights.pb (atomic) every checkpoint_every updates;
+//   4. publishes a LearnerStatus heartbeat every transport.heartbeat_period_s and counts
+//      actors alive from theirs.
+// While no chunks arrive it waits on a DDS waitset (no spinning). Run() returns after
+// ppo.total_steps env steps, or when shutdown is requested (SIGINT/SIGTERM in qs-learner),
+// after saving the weights.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "common/transport/participant.h"
+#include "proto/config.pb.h"
+
+namespace qs {
+
+struct LearnerOptions {
+  RunConfig config;
+  std::string run_dir;
+  int checkpoint_every = 10;  // updates
+};
+
+class LearnerService {
+ public:
+  // ConfigError for a bad config; IoError if the run folder cannot be written.
+  LearnerService(const LearnerOptions& options, Participant* participant);
+  // Returns the number of updates done.
+  int64_t Run();
+
+ private:
+  LearnerOptions opt_;
+  Participant* participant_;
+};
+
+}  // namespace qs

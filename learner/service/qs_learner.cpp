@@ -1,0 +1,46 @@
+// qs-learner: the learner service of one run (learner/service/learner_service.h).
+#include <iostream>
+
+#include "common/cli.h"
+#include "common/logging.h"
+#include "common/transport/signal_shutdown.h"
+#include "common/transport/transport_flags.h"
+#include "learner/service/learner_service.h"
+
+namespace qs {
+namespace {
+
+int Main(int argc, char** argv) {
+  SignalShutdown signals;  // first: every later thread inherits the blocked SIGINT/SIGTERM
+  CommandLine cli("qs-learner", "Owns run NAME: publishes its config and weights, trains PPO on the chunks actors send.");
+  cli.AddRunConfigFlags();
+  cli.AddFlag("--run", "NAME", "run id (overrides run_id); the DDS partition");
+  cli.AddFlag("--steps", "N", "env steps to train for (overrides ppo.total_steps)");
+  cli.AddFlag("--runs-dir", "DIR", "where run folders live", "runs");
+  cli.AddFlag("--checkpoint-every", "N", "save the weights every N updates", "10");
+  cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
+  AddTransportFlags(&cli);
+  cli.Parse(argc, argv);
+  if (cli.help()) {
+    std::cout << cli.Usage();
+    return 0;
+  }
+  SetupLogging("learner", cli.Get("--log-level"));
+  LearnerOptions opt;
+  opt.config = cli.LoadRunConfig();
+  if (cli.Has("--run")) opt.config.set_run_id(cli.Get("--run"));
+  if (cli.Has("--steps")) opt.config.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
+  ApplyTransportFlags(cli, opt.config.mutable_transport());
+  opt.run_dir = cli.Get("--runs-dir") + "/" + opt.config.run_id();
+  opt.checkpoint_every = cli.GetInt("--checkpoint-every");
+  LearnerService service(opt, nullptr);  // validates before any DDS entity exists
+  Participant participant(opt.config.transport(), "qs-learner");
+  signals.Attach(&participant);
+  LearnerService(opt, &participant).Run();
+  return 0;
+}
+
+}  // namespace
+}  // namespace qs
+
+int main(int argc, char** argv) { return qs::RunMain("qs-learner", qs::Main, argc, argv); }

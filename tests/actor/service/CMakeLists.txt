@@ -1,0 +1,2 @@
+qs_add_test(test_actor_service rollout_collector_test.cpp)
+target_link_libraries(test_actor_service PRIVATE qs_actor_service)

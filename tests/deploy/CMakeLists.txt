@@ -1,2 +1,0 @@
-qs_add_test(test_deploy_train rollout_collector_test.cpp)
-target_link_libraries(test_deploy_train PRIVATE qs_train)
