@@ -1,0 +1,57 @@
+// Child processes for the integration tests: real binaries, real sockets.
+#pragma once
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fcntl.h>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace qs::testing {
+
+// Starts argv[0] with argv, stdout and stderr appended to log_path. Returns the pid.
+inline pid_t Spawn(const std::vector<std::string>& argv, const std::string& log_path) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("posix_spawn " + argv[0] + " failed: " + std::to_string(rc));
+  return pid;
+}
+
+// Waits up to timeout for pid to exit; returns its wait status, or -1 on timeout (still running).
+inline int WaitExit(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    int status = 0;
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return status;
+    if (std::chrono::steady_clock::now() >= deadline) return -1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+// SIGTERM, then SIGKILL if it has not exited after grace.
+inline void Stop(pid_t pid, std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
+  kill(pid, SIGTERM);
+  if (WaitExit(pid, grace) == -1) {
+    kill(pid, SIGKILL);
+    WaitExit(pid, std::chrono::milliseconds(5000));
+  }
+}
+
+}  // namespace qs::testing
