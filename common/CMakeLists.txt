@@ -4,6 +4,7 @@ target_include_directories(qs_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs_common PUBLIC qs_proto Eigen3::Eigen spdlog::spdlog Threads::Threads OpenMP::OpenMP_CXX)
 target_sources(qs_common PRIVATE cli.cpp config.cpp logging.cpp stats.cpp thread_pool.cpp)
 add_subdirectory(nn)
+add_subdirectory(io)
 # DDS transport (common/transport): the IDL envelope library and Cyclone DDS.
 target_link_libraries(qs_common PUBLIC qs_envelope CycloneDDS::ddsc)
 add_subdirectory(transport)

@@ -1,8 +1,9 @@
 # Protobuf messages shared by every process (and by the rollout store on disk).
 # protoc runs with the repository root as import path, so generated code includes
 # "proto/<name>.pb.h" and lands in <build>/proto/.
-set(QS_PROTOS config weights rollout metrics episode status)
+set(QS_PROTOS config weights rollout metrics episode status tensorboard checkpoint)
 set(qs_proto_sources)
+set(qs_proto_headers)
 foreach(name IN LISTS QS_PROTOS)
   set(out ${CMAKE_BINARY_DIR}/proto/${name}.pb)
   add_custom_command(
@@ -11,7 +12,11 @@ foreach(name IN LISTS QS_PROTOS)
     DEPENDS ${PROJECT_SOURCE_DIR}/proto/${name}.proto protobuf::protoc
     COMMENT "protoc proto/${name}.proto")
   list(APPEND qs_proto_sources ${out}.cc)
+  list(APPEND qs_proto_headers ${out}.h)
 endforeach()
+# A schema may import another (checkpoint imports weights and config), so every generated .cc
+# waits for all the generated headers, also on a first parallel build.
+set_source_files_properties(${qs_proto_sources} PROPERTIES OBJECT_DEPENDS "${qs_proto_headers}")
 add_library(qs_proto STATIC ${qs_proto_sources})
 target_link_libraries(qs_proto PUBLIC protobuf::libprotobuf)
 target_include_directories(qs_proto PUBLIC ${CMAKE_BINARY_DIR})

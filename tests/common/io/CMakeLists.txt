@@ -1,0 +1,2 @@
+qs_add_test(test_common_io crc32c_test.cpp record_file_test.cpp tensorboard_test.cpp posix_file_test.cpp)
+target_link_libraries(test_common_io PRIVATE qs_common)
