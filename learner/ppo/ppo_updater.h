@@ -51,7 +51,13 @@ class PpoUpdater {
   UpdateStats Update(const RolloutBatch& batch);
 
   nn::PolicyNet& net() { return *net_; }
+  const nn::PolicyNet& net() const { return *net_; }
   Adam& optimizer() { return adam_; }
+  const Adam& optimizer() const { return adam_; }
+  // The minibatch-shuffling stream: a checkpoint saves and restores it, so that a resumed run
+  // shuffles exactly as the uninterrupted one would have.
+  Rng& rng() { return rng_; }
+  const Rng& rng() const { return rng_; }
   const PpoConfig& config() const { return cfg_; }
   uint64_t version() const { return version_; }
   int64_t env_steps() const { return env_steps_; }

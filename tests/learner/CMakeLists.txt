@@ -1,5 +1,5 @@
 qs_add_test(test_learner gae_test.cpp ppo_loss_test.cpp optim_test.cpp minibatch_test.cpp ppo_config_test.cpp
-            ppo_updater_test.cpp memory_task_test.cpp golden_test.cpp)
+            ppo_updater_test.cpp memory_task_test.cpp golden_test.cpp checkpoint_store_test.cpp)
 target_link_libraries(test_learner PRIVATE qs_learner)
 # The golden file is found from the source tree wherever the binary runs.
 target_compile_definitions(test_learner PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
