@@ -15,6 +15,10 @@
       <AllowMulticast>false</AllowMulticast>
       <!-- Pack fragments of a large sample into (nearly) 64 kB datagrams instead of 14 kB ones. -->
       <MaxMessageSize>65500B</MaxMessageSize>
+      <!-- Retransmit in large datagrams too: with the 1456 B default, recovering a burst the
+           socket buffer dropped takes a thousand round trips (5 MB/s instead of 500+ MB/s when
+           net.core.rmem_max is at the kernel default; docs/transport.md). -->
+      <MaxRexmitMessageSize>65500B</MaxRexmitMessageSize>
     </General>
     <Discovery>
       <!-- Each process takes a free index; 7400 + 250 * domain + 10 + 2 * index is its port.
@@ -36,5 +40,10 @@
         <WhcHigh>32MB</WhcHigh>
       </Watermarks>
     </Internal>
+    <Sizing>
+      <!-- Cyclone's own receive buffers, into which fragments are reassembled: the 1 MiB default
+           is smaller than one chunk; 8 MB about doubles the loopback rate (docs/transport.md). -->
+      <ReceiveBufferSize>8MB</ReceiveBufferSize>
+    </Sizing>
   </Domain>
 </CycloneDDS>

@@ -17,6 +17,10 @@
            discovery and data are unicast. -->
       <AllowMulticast>false</AllowMulticast>
       <MaxMessageSize>65500B</MaxMessageSize>
+      <!-- Retransmit in large datagrams too: with the 1456 B default, recovering a burst the
+           socket buffer dropped takes a thousand round trips (5 MB/s instead of 500+ MB/s when
+           net.core.rmem_max is at the kernel default; docs/transport.md). -->
+      <MaxRexmitMessageSize>65500B</MaxRexmitMessageSize>
     </General>
     <Discovery>
       <!-- Unicast discovery probes the participant-index ports of every peer: 119 is the most
@@ -35,5 +39,10 @@
         <WhcHigh>32MB</WhcHigh>
       </Watermarks>
     </Internal>
+    <Sizing>
+      <!-- Cyclone's own receive buffers, into which fragments are reassembled: the 1 MiB default
+           is smaller than one chunk; 8 MB about doubles the loopback rate (docs/transport.md). -->
+      <ReceiveBufferSize>8MB</ReceiveBufferSize>
+    </Sizing>
   </Domain>
 </CycloneDDS>

@@ -9,6 +9,8 @@
 #include "common/transport/transport_config.h"
 #include "proto/envelope.h"
 
+#include <dds/ddsi/ddsi_serdata.h>
+
 namespace qs {
 namespace {
 
@@ -164,47 +166,151 @@ WaitResult EnvelopeReader::Wait(std::chrono::nanoseconds timeout) {
   return n > 0 ? WaitResult::kData : WaitResult::kTimeout;
 }
 
+namespace {
+
+// A received envelope straight from Cyclone's serialised sample (dds_takecdr), so that the
+// payload is read where it lies instead of being copied into a deserialised qs_Envelope first:
+// one copy of every chunk fewer on the learner. The layout (proto/envelope.idl, @final) is a
+// 4-byte encoding header, then: string (uint32 length including the NUL, bytes), uint64 (aligned
+// to 8 in XCDR1, 4 in XCDR2), uint32 length, the payload bytes.
+class SerializedEnvelope {
+ public:
+  explicit SerializedEnvelope(ddsi_serdata* sd) : sd_(sd) {
+    const uint32_t size = ddsi_serdata_size(sd);
+    ref_sd_ = ddsi_serdata_to_ser_ref(sd, 0, size, &ref_);
+    if (!ref_sd_ || ref_.iov_len != size) return;  // not contiguous: use the slow path
+    ok_ = Parse(static_cast<const uint8_t*>(ref_.iov_base), size);
+  }
+  ~SerializedEnvelope() {
+    if (ref_sd_) ddsi_serdata_to_ser_unref(ref_sd_, &ref_);
+  }
+  SerializedEnvelope(const SerializedEnvelope&) = delete;
+  SerializedEnvelope& operator=(const SerializedEnvelope&) = delete;
+
+  bool ok() const { return ok_; }
+  const EnvelopeView& view() const { return view_; }
+
+ private:
+  bool Parse(const uint8_t* data, size_t size) {
+    if (size < 4 || data[0] != 0) return false;
+    const uint8_t kind = data[1];  // 0 CDR_BE, 1 CDR_LE, 6 CDR2_BE, 7 CDR2_LE
+    if (kind != 0 && kind != 1 && kind != 6 && kind != 7) return false;
+    little_ = (kind & 1) != 0;
+    const size_t max_align = kind >= 6 ? 4 : 8;
+    body_ = data + 4;
+    end_ = size - 4;
+    uint32_t source_len = 0, payload_len = 0;
+    uint64_t sequence = 0;
+    if (!U32(&source_len) || source_len == 0 || source_len > end_ - pos_) return false;
+    const char* source = reinterpret_cast<const char*>(body_ + pos_);
+    pos_ += source_len;
+    if (!Align(std::min<size_t>(8, max_align)) || !U64(&sequence) || !U32(&payload_len)) return false;
+    if (payload_len > end_ - pos_) return false;
+    view_ = EnvelopeView{std::string_view(source, source_len - 1), sequence, body_ + pos_, payload_len};
+    return true;
+  }
+  bool Align(size_t a) {
+    pos_ = (pos_ + a - 1) / a * a;
+    return pos_ <= end_;
+  }
+  bool U32(uint32_t* v) {
+    if (!Align(4) || end_ - pos_ < 4) return false;
+    const uint8_t* p = body_ + pos_;
+    *v = little_ ? (uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24)
+                 : (uint32_t(p[3]) | uint32_t(p[2]) << 8 | uint32_t(p[1]) << 16 | uint32_t(p[0]) << 24);
+    pos_ += 4;
+    return true;
+  }
+  bool U64(uint64_t* v) {
+    if (end_ - pos_ < 8) return false;
+    const uint8_t* p = body_ + pos_;
+    uint64_t x = 0;
+    for (int i = 0; i < 8; ++i) x |= uint64_t(p[little_ ? i : 7 - i]) << (8 * i);
+    *v = x;
+    pos_ += 8;
+    return true;
+  }
+
+  ddsi_serdata* sd_;
+  ddsi_serdata* ref_sd_ = nullptr;
+  ddsrt_iovec_t ref_{};
+  bool ok_ = false, little_ = true;
+  const uint8_t* body_ = nullptr;
+  size_t pos_ = 0, end_ = 0;
+  EnvelopeView view_;
+};
+
+}  // namespace
+
 size_t EnvelopeReader::TakeEach(size_t max_samples, const std::function<void(const EnvelopeView&)>& fn) {
   constexpr size_t kBatch = 16;
   size_t passed = 0;
   while (max_samples > 0) {
     const size_t want = std::min(kBatch, max_samples);
-    void* samples[kBatch] = {};  // null: Cyclone lends its own samples (no copy into ours)
+    ddsi_serdata* samples[kBatch] = {};
     dds_sample_info_t infos[kBatch];
-    const dds_return_t n = DdsCheck(dds_take(reader_, samples, infos, want, static_cast<uint32_t>(want)),
-                                    "dds_take(" + topic_name_ + ")");
+    const dds_return_t n = DdsCheck(dds_takecdr(reader_, samples, static_cast<uint32_t>(want), infos, DDS_ANY_STATE),
+                                    "dds_takecdr(" + topic_name_ + ")");
     if (n == 0) break;
-    // The loan goes back even if fn throws.
-    struct Loan {
-      dds_entity_t reader;
-      void** samples;
+    // The references go back even if fn throws.
+    struct Refs {
+      ddsi_serdata** samples;
       int32_t n;
-      ~Loan() { DdsCheckNoThrow(dds_return_loan(reader, samples, n), "dds_return_loan"); }
-    } loan{reader_, samples, n};
+      ~Refs() {
+        for (int32_t i = 0; i < n; ++i) ddsi_serdata_unref(samples[i]);
+      }
+    } refs{samples, n};
     for (int32_t i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;  // instance state change only (writer gone, disposed)
-      const auto* envelope = static_cast<const qs_Envelope*>(samples[i]);
-      received_.fetch_add(1, std::memory_order_relaxed);
-      const std::string_view source = envelope->source ? envelope->source : "";
-      const uint64_t sequence = envelope->sequence_number;
-      auto it = last_sequence_.find(source);
-      if (it == last_sequence_.end()) {
-        last_sequence_.emplace(std::string(source), sequence);
+      // Fast path: the serialised bytes as they are. Slow path (an encoding we do not parse, or
+      // a non-contiguous sample): deserialise into a qs_Envelope, as dds_take would.
+      SerializedEnvelope fast(samples[i]);
+      qs_Envelope slow{};
+      bool have_slow = false;
+      EnvelopeView view;
+      if (fast.ok()) {
+        view = fast.view();
       } else {
-        if (sequence > it->second + 1) lost_.fetch_add(sequence - it->second - 1, std::memory_order_relaxed);
-        it->second = sequence;  // lower: the source restarted
+        if (!ddsi_serdata_to_sample(samples[i], &slow, nullptr, nullptr)) {
+          empty_.fetch_add(1, std::memory_order_relaxed);  // cannot happen for data Cyclone accepted
+          continue;
+        }
+        have_slow = true;
+        deserialised_.fetch_add(1, std::memory_order_relaxed);
+        view = EnvelopeView{slow.source ? slow.source : "", slow.sequence_number, slow.payload._buffer,
+                            slow.payload._length};
       }
-      if (envelope->payload._length == 0) {
-        empty_.fetch_add(1, std::memory_order_relaxed);
-        continue;
-      }
-      fn(EnvelopeView{source, sequence, envelope->payload._buffer, envelope->payload._length});
-      ++passed;
+      struct FreeSlow {
+        qs_Envelope* e;
+        bool active;
+        ~FreeSlow() {
+          if (active) dds_sample_free(e, &qs_Envelope_desc, DDS_FREE_CONTENTS);
+        }
+      } free_slow{&slow, have_slow};
+      Deliver(view, fn, &passed);
     }
     max_samples -= static_cast<size_t>(n);
     if (static_cast<size_t>(n) < want) break;
   }
   return passed;
+}
+
+void EnvelopeReader::Deliver(const EnvelopeView& view, const std::function<void(const EnvelopeView&)>& fn,
+                             size_t* passed) {
+  received_.fetch_add(1, std::memory_order_relaxed);
+  auto it = last_sequence_.find(view.source);
+  if (it == last_sequence_.end()) {
+    last_sequence_.emplace(std::string(view.source), view.sequence);
+  } else {
+    if (view.sequence > it->second + 1) lost_.fetch_add(view.sequence - it->second - 1, std::memory_order_relaxed);
+    it->second = view.sequence;  // lower: the source restarted
+  }
+  if (view.size == 0) {
+    empty_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  fn(view);
+  ++*passed;
 }
 
 ReaderCounters EnvelopeReader::counters() const {
@@ -214,6 +320,7 @@ ReaderCounters EnvelopeReader::counters() const {
   c.empty = empty_.load(std::memory_order_relaxed);
   c.unparsable = unparsable_.load(std::memory_order_relaxed);
   c.lost = lost_.load(std::memory_order_relaxed);
+  c.deserialised = deserialised_.load(std::memory_order_relaxed);
   return c;
 }
 
@@ -221,6 +328,12 @@ int EnvelopeReader::matched_writers() const {
   dds_subscription_matched_status_t status;
   DdsCheck(dds_get_subscription_matched_status(reader_, &status), "dds_get_subscription_matched_status");
   return static_cast<int>(status.current_count);
+}
+
+uint64_t EnvelopeReader::rejected() const {
+  dds_sample_rejected_status_t status;
+  DdsCheck(dds_get_sample_rejected_status(reader_, &status), "dds_get_sample_rejected_status");
+  return status.total_count;
 }
 
 int EnvelopeReader::alive_writers() const {

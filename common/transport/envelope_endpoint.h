@@ -82,6 +82,7 @@ struct ReaderCounters {
   uint64_t empty = 0;       // payload of zero bytes
   uint64_t unparsable = 0;  // payload that does not parse as the topic's message (typed Reader)
   uint64_t lost = 0;        // sequence numbers skipped by a source (a restarted source is no loss)
+  uint64_t deserialised = 0;  // envelopes read through a full deserialisation, not in place
   uint64_t malformed() const { return empty + unparsable; }
 };
 
@@ -107,6 +108,9 @@ class EnvelopeReader {
 
   ReaderCounters counters() const;
   int matched_writers() const;
+  // Samples the cache refused because it was full (resource limits): each is retransmitted by
+  // its writer later, so this counts back-pressure events, not loss.
+  uint64_t rejected() const;
   // Writers whose liveliness lease is current (on qs/status: processes alive).
   int alive_writers() const;
 
@@ -118,6 +122,9 @@ class EnvelopeReader {
   Participant& participant() const { return *participant_; }
 
  private:
+  // Counts a received envelope (sequence gaps, empty payloads) and passes it to fn.
+  void Deliver(const EnvelopeView& view, const std::function<void(const EnvelopeView&)>& fn, size_t* passed);
+
   Participant* participant_;
   std::string topic_name_;
   dds_entity_t subscriber_ = 0;
@@ -126,7 +133,7 @@ class EnvelopeReader {
   dds_entity_t waitset_ = 0;
   dds_entity_t match_waitset_ = 0;
   std::map<std::string, uint64_t, std::less<>> last_sequence_;  // per source
-  std::atomic<uint64_t> received_{0}, accepted_{0}, empty_{0}, unparsable_{0}, lost_{0};
+  std::atomic<uint64_t> received_{0}, accepted_{0}, empty_{0}, unparsable_{0}, lost_{0}, deserialised_{0};
 };
 
 // Waits on several readers at once (e.g. the learner on rollouts and heartbeats) and on the

@@ -73,6 +73,7 @@ class Reader {
   ReaderCounters counters() const { return endpoint_.counters(); }
   int matched_writers() const { return endpoint_.matched_writers(); }
   int alive_writers() const { return endpoint_.alive_writers(); }
+  uint64_t rejected() const { return endpoint_.rejected(); }
   bool WaitForWriters(int n, std::chrono::milliseconds timeout) { return endpoint_.WaitForWriters(n, timeout); }
   EnvelopeReader& endpoint() { return endpoint_; }
 

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, std::function<int(const std::vector<std::string>&)>> benches = {
       {"env", qs::bench::RunEnvBench},
       {"nn", qs::bench::RunNnBench},
+      {"transport", qs::bench::RunTransportBench},
   };
   auto usage = [&] {
     std::fprintf(stderr, "usage: qs-bench <what> [options]   (qs-bench <what> --help for its options)\n  what:");

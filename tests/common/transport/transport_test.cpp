@@ -124,6 +124,7 @@ void ExpectRoundTrip(const Topic<Msg>& topic, const Msg& msg, const std::string&
   }
   EXPECT_EQ(reader.counters().malformed(), 0u);
   EXPECT_EQ(reader.counters().lost, 0u);
+  EXPECT_EQ(reader.counters().deserialised, 0u);  // read in place from Cyclone's serialised sample
 }
 
 TEST(TransportConfigTest, OutOfRangeFieldsAreNamed) {
@@ -405,6 +406,7 @@ TEST(TransportTest, MalformedPayloadsAreCountedNotThrown) {
   EXPECT_EQ(c.unparsable, 2u);
   EXPECT_EQ(c.malformed(), 3u);
   EXPECT_EQ(c.lost, 0u);
+  EXPECT_EQ(c.deserialised, 0u);
 
   Writer<RolloutChunk> typed(p, kRolloutTopic, run, "w", cfg);
   EXPECT_THROW(typed.Write(RolloutChunk()), std::invalid_argument);  // would be read as malformed
