@@ -25,6 +25,16 @@ inline constexpr double kParallelWork = 4.0e6;
 // Turns Eigen's internal GEMM threading off, once per process.
 void UseExplicitThreading();
 
+// On the calling thread whatever the size: for products inside a sequential loop (the LSTM's
+// per-step recurrence), where a thread hand-off per step would cost more than it saves on a
+// loaded machine.
+template <typename C, typename A, typename B>
+void GemmSerial(C&& c, const A& a, const B& b, bool accumulate) {
+  UseExplicitThreading();
+  if (accumulate) c.noalias() += a * b;
+  else c.noalias() = a * b;
+}
+
 // c = a · b, or c += a · b when accumulate. a, b may be Eigen maps, transposes or blocks;
 // c a writable map or block.
 template <typename C, typename A, typename B>

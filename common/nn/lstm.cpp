@@ -38,7 +38,7 @@ void LstmForward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, c
       }
     }
     T* g = k.gates + t * batch * G;                                  // [B, 4H]
-    Gemm(Mat(g, batch, G), Mat(static_cast<const T*>(hp), batch, H), Whh.transpose(), true);
+    GemmSerial(Mat(g, batch, G), Mat(static_cast<const T*>(hp), batch, H), Whh.transpose(), true);
     T* c = k.c + t * batch * H;
     T* h = k.h + t * batch * H;
     for (int64_t b = 0; b < batch; ++b) {
@@ -88,7 +88,7 @@ void LstmBackward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, 
         dc_next[b * H + j] = keep * dct * f;
       }
     }
-    Gemm(Mat(dhp.data(), batch, H), Mat(static_cast<const T*>(dg), batch, G), Whh, false);
+    GemmSerial(Mat(dhp.data(), batch, H), Mat(static_cast<const T*>(dg), batch, G), Whh, false);
     for (int64_t b = 0; b < batch; ++b) {
       const T keep = starts[t * batch + b] ? T(0) : T(1);
       for (int64_t j = 0; j < H; ++j) dh_next[b * H + j] = keep * dhp[b * H + j];

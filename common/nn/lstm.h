@@ -9,8 +9,9 @@
 // exactly what the actor does when an env resets. This holds at t = 0 too, against the stored
 // initial state h0, c0, so the learner recomputes what the actor computed.
 //
-// The input projection x · W_ihᵀ for all T·B rows is one GEMM; only the recurrent h · W_hhᵀ runs
-// per step. The backward is backpropagation through time in exact reverse step order, with the
+// The input projection x · W_ihᵀ for all T·B rows is one (threaded) GEMM; only the recurrent
+// h · W_hhᵀ runs per step, on the calling thread (a thread hand-off per step costs more than it
+// saves when the machine is loaded). The backward is backpropagation through time in exact reverse step order, with the
 // weight gradients again as whole-sequence GEMMs.
 #pragma once
 
