@@ -34,6 +34,7 @@ std::vector<double> Invalid(const std::vector<EpisodeRecord>& rs) {
 
 std::string P(double p) {
   if (std::isnan(p)) return "—";
+  if (p == 0.0) return "< 1e-300";  // below double's range (e.g. 0 of 200 against 0.99)
   char buf[32];
   if (p >= 1e-3) std::snprintf(buf, sizeof buf, "%.3g", p);
   else std::snprintf(buf, sizeof buf, "%.2e", p);
