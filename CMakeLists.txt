@@ -25,6 +25,10 @@ if(QS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Every binary in <build>/bin: users find them in one place, and qs-train finds qs-learner and
+# qs-actor beside itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(embree 3 REQUIRED)

@@ -7,5 +7,5 @@ cd "$(dirname "$0")/.."
 bash deploy/setup.sh
 cmake --preset release -DBUILD_TESTING=OFF >/dev/null
 cmake --build --preset release -j"$(nproc)" --target qs-render
-build/release/actor/tools/qs-render --out runs/demo "$@"
+build/release/bin/qs-render --out runs/demo "$@"
 echo "pictures in runs/demo/"

@@ -1,51 +1,99 @@
-// qs-train: trains a policy on the local machine. Today: the in-process trainer (envs, network
-// and PPO in one process, deploy/train/in_process_trainer.h); the distributed launcher (learner
-// + N actors over DDS) will take over this binary.
+// qs-train: trains a policy on this machine.
+//
+//   qs-train [--config F] [--set k=v]... [--steps N] [--actors N] [--envs K]
+//       one qs-learner and N qs-actor child processes over loopback DDS, supervised
+//       (deploy/train/launcher.h): the README's run command.
+//   qs-train --in-process ...
+//       envs, network and PPO in one process, no transport (deploy/train/in_process_trainer.h).
+#include <signal.h>
 #include <unistd.h>
 
+#include <climits>
 #include <cstdio>
-#include <exception>
+#include <filesystem>
 #include <iostream>
 
 #include "common/cli.h"
 #include "common/error.h"
 #include "common/logging.h"
+#include "common/transport/transport_flags.h"
 #include "deploy/train/in_process_trainer.h"
+#include "deploy/train/launcher.h"
 
 namespace qs {
 namespace {
 
+// The first run of a new user: 4 updates of the thesis's batch, a few minutes on two cores.
+constexpr int64_t kDefaultSteps = 4 * 16 * 512;
+
+std::string OwnDirectory() {
+  char buf[PATH_MAX] = {0};
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) throw IoError("cannot find qs-train's own path (/proc/self/exe)");
+  return std::filesystem::path(std::string(buf, n)).parent_path().string();
+}
+
 int Main(int argc, char** argv) {
-  CommandLine cli("qs-train", "Trains the thesis's recurrent PPO policy in one process (envs + network + PPO).");
+  // Block SIGINT/SIGTERM before any thread exists: the launcher waits for them itself and
+  // forwards them to the learner first.
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop, nullptr);
+
+  const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+  CommandLine cli("qs-train", "Trains the thesis's recurrent PPO policy: a learner and N actors on loopback DDS.");
   cli.AddRunConfigFlags();
-  cli.AddFlag("--steps", "N", "env steps to train for (overrides ppo.total_steps)");
-  cli.AddFlag("--run", "NAME", "run id (overrides run_id); results go to runs/NAME/");
+  cli.AddFlag("--steps", "N", "env steps to train for (overrides ppo.total_steps; default a short first run)",
+              std::to_string(kDefaultSteps));
+  cli.AddFlag("--run", "NAME", "run id (overrides run_id); results go to <runs-dir>/NAME/");
   cli.AddFlag("--runs-dir", "DIR", "where run folders live", "runs");
-  cli.AddFlag("--threads", "N", "env-stepping threads", std::to_string(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN))));
+  cli.AddFlag("--actors", "N", "actor processes (default: one per spare core)", std::to_string(std::max(1L, cores - 1)));
+  cli.AddFlag("--envs", "K", "envs per actor (default: ppo.n_envs spread over the actors)");
   cli.AddFlag("--checkpoint-every", "N", "save the weights every N updates", "10");
+  cli.AddSwitch("--in-process", "envs, network and PPO in one process, no DDS");
+  cli.AddFlag("--threads", "N", "with --in-process: env-stepping threads", std::to_string(cores));
   cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
+  AddTransportFlags(&cli);
   cli.Parse(argc, argv);
   if (cli.help()) {
     std::cout << cli.Usage();
     return 0;
   }
   SetupLogging("qs-train", cli.Get("--log-level"));
-  TrainerOptions opt;
-  opt.config = cli.LoadRunConfig();
-  if (cli.Has("--run")) opt.config.set_run_id(cli.Get("--run"));
-  if (cli.Has("--steps")) opt.config.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
-  opt.run_dir = cli.Get("--runs-dir") + "/" + opt.config.run_id();
-  opt.threads = cli.GetInt("--threads");
+  RunConfig cfg = cli.LoadRunConfig();
+  if (cli.Has("--run")) cfg.set_run_id(cli.Get("--run"));
+  cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
+  ApplyTransportFlags(cli, cfg.mutable_transport());
+
+  if (cli.GetSwitch("--in-process")) {
+    pthread_sigmask(SIG_UNBLOCK, &stop, nullptr);  // Ctrl-C ends it; the last checkpoint stays
+    TrainerOptions opt;
+    opt.config = cfg;
+    opt.run_dir = cli.Get("--runs-dir") + "/" + cfg.run_id();
+    opt.threads = cli.GetInt("--threads");
+    opt.checkpoint_every = cli.GetInt("--checkpoint-every");
+    const bool tty = isatty(STDERR_FILENO);
+    RunInProcessTraining(opt, [&](const TrainerProgress& p) {
+      const double eta = p.steps_per_s > 0 ? (p.total_steps - p.env_steps) / p.steps_per_s : 0;
+      std::fprintf(stderr, "%supdate %ld  env steps %ld/%ld  %.0f steps/s  episodes %d  return %.2f  success %.2f  H_mu %.3f  ETA %.0f s%s",
+                   tty ? "\r" : "", static_cast<long>(p.update), static_cast<long>(p.env_steps),
+                   static_cast<long>(p.total_steps), p.steps_per_s, p.episodes, p.mean_return, p.success_rate,
+                   p.final_entropy, eta, tty ? "   " : "\n");
+    });
+    std::fprintf(stderr, "\ndone: %s/train.jsonl, %s/checkpoints/weights.pb\n", opt.run_dir.c_str(), opt.run_dir.c_str());
+    return 0;
+  }
+  LaunchOptions opt;
+  opt.config = cfg;
+  opt.runs_dir = cli.Get("--runs-dir");
+  opt.bin_dir = OwnDirectory();
+  opt.actors = cli.GetInt("--actors");
+  opt.envs_per_actor = cli.Has("--envs") ? cli.GetInt("--envs")
+                                         : std::max(1, static_cast<int>((cfg.ppo().n_envs() + opt.actors - 1) / opt.actors));
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
-  const bool tty = isatty(STDERR_FILENO);
-  RunInProcessTraining(opt, [&](const TrainerProgress& p) {
-    const double eta = p.steps_per_s > 0 ? (p.total_steps - p.env_steps) / p.steps_per_s : 0;
-    std::fprintf(stderr, "%supdate %ld  env steps %ld/%ld  %.0f steps/s  episodes %d  return %.2f  success %.2f  H_mu %.3f  ETA %.0f s%s",
-                 tty ? "\r" : "", static_cast<long>(p.update), static_cast<long>(p.env_steps), static_cast<long>(p.total_steps),
-                 p.steps_per_s, p.episodes, p.mean_return, p.success_rate, p.final_entropy, eta, tty ? "   " : "\n");
-  });
-  std::fprintf(stderr, "\ndone: %s/train.jsonl, %s/checkpoints/weights.pb\n", opt.run_dir.c_str(), opt.run_dir.c_str());
-  return 0;
+  return RunLauncher(opt);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -121,6 +122,71 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
   int lines = 0;
   for (std::string line; std::getline(jsonl, line);) ++lines;
   EXPECT_EQ(lines, 3);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace qs
+
+namespace qs {
+namespace {
+
+std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// qs-train supervises: an actor killed with SIGKILL mid-run is restarted and the run completes;
+// qs-monitor --once sees the run's metrics.
+TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
+  namespace fs = std::filesystem;
+  using namespace std::chrono_literals;
+  const fs::path dir = fs::temp_directory_path() / ("qs_it_train_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const uint32_t domain = TestDomain() + 1;
+  const std::string run = "it-supervised";
+  std::string cfg = TinyConfig(run, domain);
+  { std::ofstream(dir / "tiny.pbtxt") << cfg; }
+  const pid_t train = testing::Spawn({QS_TRAIN_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
+                                      (dir / "runs").string(), "--actors", "2", "--envs", "1", "--steps", "640"},
+                                     (dir / "train.log").string());
+  // The monitor sees metrics once the first update is done.
+  const pid_t monitor = testing::Spawn({QS_MONITOR_BIN, "--run", run, "--domain", std::to_string(domain), "--once",
+                                        "--timeout", "60"},
+                                       (dir / "monitor.log").string());
+  // Kill actor 0 as soon as it is up (its log names its pid in qs-train's log line is not needed:
+  // find it through /proc by its command line).
+  pid_t victim = 0;
+  for (int i = 0; i < 200 && victim == 0; ++i) {
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+      const std::string name = entry.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::string cmd = ReadFile(entry.path() / "cmdline");
+      std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+      if (cmd.find("qs-actor") != std::string::npos && cmd.find(run) != std::string::npos &&
+          cmd.find("--actor-id 0 ") != std::string::npos) {
+        victim = static_cast<pid_t>(std::stol(name));
+      }
+    }
+    if (victim == 0) std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_NE(victim, 0) << "actor 0 never started; see " << dir;
+  std::this_thread::sleep_for(800ms);
+  kill(victim, SIGKILL);
+  const int train_status = testing::WaitExit(train, 150s);
+  if (train_status == -1) testing::Stop(train);
+  const int monitor_status = testing::WaitExit(monitor, 30s);
+  if (monitor_status == -1) testing::Stop(monitor);
+  const std::string log = ReadFile(dir / "train.log");
+  ASSERT_NE(train_status, -1) << "qs-train did not finish: " << log;
+  EXPECT_TRUE(WIFEXITED(train_status) && WEXITSTATUS(train_status) == 0) << log;
+  EXPECT_NE(log.find("actor 0 (pid " + std::to_string(victim) + ") died (signal 9)"), std::string::npos) << log;
+  EXPECT_NE(log.find("restarting"), std::string::npos) << log;
+  EXPECT_NE(log.find("update 10"), std::string::npos) << log;
+  ASSERT_NE(monitor_status, -1);
+  EXPECT_TRUE(WIFEXITED(monitor_status) && WEXITSTATUS(monitor_status) == 0) << ReadFile(dir / "monitor.log");
+  EXPECT_NE(ReadFile(dir / "monitor.log").find("\"topic\": \"qs/metrics\""), std::string::npos);
   fs::remove_all(dir);
 }
 

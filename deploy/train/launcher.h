@@ -1,0 +1,35 @@
+// The local launcher behind qs-train: one qs-learner and N qs-actor child processes on loopback
+// DDS, supervised.
+//
+//   * starts the learner with the run's config (written to <run_dir>/launch.pbtxt) and N actors
+//     with distinct actor ids, all on the run's domain with the shipped "local" profile;
+//   * restarts an actor that dies (kill -9 included), with the same actor id, at most
+//     max_restarts times in total;
+//   * on SIGINT/SIGTERM sends SIGTERM to the learner (which saves its weights and exits) and
+//     then to the actors;
+//   * shows one live progress line from the run's TrainingMetrics (env steps, steps/s, updates,
+//     return, success rate, ETA), subscribing like any other DDS reader;
+//   * stops when the learner exits (at the step budget) and returns its exit code.
+// Children's output goes to <run_dir>/logs/{learner,actor-N}.log.
+#pragma once
+
+#include <string>
+
+#include "proto/config.pb.h"
+
+namespace qs {
+
+struct LaunchOptions {
+  RunConfig config;            // run_id, budget (ppo.total_steps), transport, everything else
+  std::string runs_dir = "runs";
+  std::string bin_dir;         // where qs-learner and qs-actor are
+  int actors = 1;
+  int envs_per_actor = 4;
+  int checkpoint_every = 10;
+  int max_restarts = 20;
+};
+
+// Returns the learner's exit code (0 on a completed budget). ConfigError / IoError for bad input.
+int RunLauncher(const LaunchOptions& options);
+
+}  // namespace qs
