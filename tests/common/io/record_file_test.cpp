@@ -319,6 +319,51 @@ TEST(RecordFileTest, RandomGarbageBetweenRecordsIsSkipped) {
   EXPECT_EQ(r.problems[1].skipped_bytes, 3u);
 }
 
+// Property: whatever bytes are damaged, every record whose own bytes are intact is returned, in
+// order, and nothing that was not written is returned.
+TEST(RecordFileTest, RandomDamageNeverLosesAnIntactRecord) {
+  TempDir dir;
+  const std::string path = dir / "fuzz.rec";
+  Rng rng(2024);
+  std::vector<std::string> records;
+  std::string clean;
+  for (int i = 0; i < 60; ++i) {
+    std::string s(rng.Below(300), '\0');
+    for (auto& c : s) c = static_cast<char>(rng.NextU64());
+    AppendRecord(s, &clean);
+    records.push_back(std::move(s));
+  }
+  for (int trial = 0; trial < 200; ++trial) {
+    std::string bytes = clean;
+    std::vector<bool> damaged(bytes.size(), false);
+    const int flips = 1 + static_cast<int>(rng.Below(6));
+    for (int f = 0; f < flips; ++f) {
+      const size_t at = rng.Below(bytes.size());
+      bytes[at] = static_cast<char>(bytes[at] ^ (1 + rng.Below(255)));
+      damaged[at] = true;
+    }
+    size_t cut = bytes.size();
+    if (rng.Bernoulli(0.3)) cut -= rng.Below(400);  // and sometimes a torn tail
+    bytes.resize(cut);
+    WriteBytes(path, bytes);
+
+    std::vector<std::string> intact;
+    bool any_bad = false;  // a record at least partly in the file, not intact
+    uint64_t off = 0;
+    for (const auto& r : records) {
+      const uint64_t end = off + kRecordHeaderSize + r.size() + kRecordFooterSize;
+      bool ok = end <= cut;
+      for (uint64_t k = off; ok && k < end; ++k) ok = !damaged[k];
+      if (ok) intact.push_back(r);
+      if (!ok && off < cut) any_bad = true;
+      off = end;
+    }
+    const ReadResult got = ReadAll(path);
+    ASSERT_EQ(got.records, intact) << "trial " << trial;
+    EXPECT_EQ(got.problems.empty(), !any_bad) << "trial " << trial;
+  }
+}
+
 TEST(RecordFileTest, EmptyFileAndMissingFile) {
   TempDir dir;
   WriteBytes(dir / "empty", "");
