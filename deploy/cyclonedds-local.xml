@@ -40,10 +40,5 @@
         <WhcHigh>32MB</WhcHigh>
       </Watermarks>
     </Internal>
-    <Sizing>
-      <!-- Cyclone's own receive buffers, into which fragments are reassembled: the 1 MiB default
-           is smaller than one chunk; 8 MB about doubles the loopback rate (docs/transport.md). -->
-      <ReceiveBufferSize>8MB</ReceiveBufferSize>
-    </Sizing>
   </Domain>
 </CycloneDDS>

@@ -57,6 +57,10 @@ class Reader {
     size_t appended = 0;
     endpoint_.TakeEach(max_messages, [&](const EnvelopeView& v) {
       Received<Msg>& r = out->emplace_back();
+      if (!spare_.empty()) {  // parse into a used message: its buffers are already allocated
+        r.message = std::move(spare_.back());
+        spare_.pop_back();
+      }
       if (v.size > static_cast<size_t>(INT32_MAX) || !r.message.ParseFromArray(v.data, static_cast<int>(v.size))) {
         out->pop_back();
         endpoint_.CountUnparsable();
@@ -70,6 +74,16 @@ class Reader {
     return appended;
   }
 
+  // Optional: hands the messages of *got back for reuse and clears it. With MB-sized messages
+  // this saves allocating (and the kernel zeroing) fresh buffers for every one taken.
+  void Recycle(std::vector<Received<Msg>>* got) {
+    for (Received<Msg>& r : *got) {
+      if (spare_.size() >= kMaxSpare) break;
+      spare_.push_back(std::move(r.message));
+    }
+    got->clear();
+  }
+
   ReaderCounters counters() const { return endpoint_.counters(); }
   int matched_writers() const { return endpoint_.matched_writers(); }
   int alive_writers() const { return endpoint_.alive_writers(); }
@@ -78,7 +92,9 @@ class Reader {
   EnvelopeReader& endpoint() { return endpoint_; }
 
  private:
+  static constexpr size_t kMaxSpare = 32;
   EnvelopeReader endpoint_;
+  std::vector<Msg> spare_;  // recycled messages, parsed into before new ones are made
 };
 
 }  // namespace qs

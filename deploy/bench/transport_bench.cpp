@@ -199,7 +199,7 @@ int RunReader(const Options& o) {
   const auto end = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
   uint64_t samples = 0, bytes = 0, taken = 1;
   while (Clock::now() < end) {
-    got.clear();
+    reader.Recycle(&got);  // as a learner would: reuse the chunks' buffers
     if (reader.Take(&got, end - Clock::now(), 16) != WaitResult::kData) continue;
     taken += got.size();
     const auto now = Clock::now();

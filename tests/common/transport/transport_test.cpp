@@ -265,17 +265,25 @@ TEST(TransportTest, CrossProcessRoundTripIsExact) {
   ASSERT_TRUE(writer.WaitForReaders(1, 5s));
   std::vector<RolloutChunk> sent;
   for (int i = 0; i < kChunks; ++i) {
-    sent.push_back(MakeChunk(i, 100 + i));
+    sent.push_back(MakeChunk(i, 100 + i, i % 2 ? 64 : 8));
     while (!writer.Write(sent.back())) {
     }
   }
-  const auto got = TakeN(echoes, kChunks, 15s);
-  ASSERT_EQ(got.size(), size_t(kChunks));
-  for (int i = 0; i < kChunks; ++i) {
-    EXPECT_EQ(got[i].message.SerializeAsString(), sent[i].SerializeAsString()) << "chunk " << i;
-    EXPECT_EQ(got[i].source, "echo");
-    EXPECT_EQ(got[i].sequence, uint64_t(i + 1));
+  // One at a time through recycled messages: a reused message must not keep anything of the
+  // previous one (chunks differ in content and in size).
+  std::vector<Received<RolloutChunk>> got;
+  int seen = 0;
+  const auto deadline = Clock::now() + 15s;
+  while (seen < kChunks && Clock::now() < deadline) {
+    echoes.Recycle(&got);
+    if (echoes.Take(&got, 1s, 1) != WaitResult::kData) continue;
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(got[0].message.SerializeAsString(), sent[seen].SerializeAsString()) << "chunk " << seen;
+    EXPECT_EQ(got[0].source, "echo");
+    EXPECT_EQ(got[0].sequence, uint64_t(seen + 1));
+    ++seen;
   }
+  ASSERT_EQ(seen, kChunks);
   EXPECT_EQ(peer.ReadLine(10s), "echoed " + std::to_string(kChunks) + " acked 1");
   EXPECT_EQ(peer.Wait(5s), 0);
 }
