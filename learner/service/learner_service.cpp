@@ -17,6 +17,8 @@
 #include "common/transport/reader.h"
 #include "common/transport/transport_config.h"
 #include "common/transport/writer.h"
+#include "common/io/tensorboard.h"
+#include "learner/checkpoint_store.h"
 #include "learner/ppo/ppo_config.h"
 #include "learner/ppo/ppo_updater.h"
 #include "learner/ppo/rollout_chunk.h"
@@ -87,6 +89,7 @@ LearnerService::LearnerService(const LearnerOptions& options, Participant* parti
   ValidateTransport(opt_.config.transport());
   nn::FromProto(opt_.config.network());
   RequireRange("--checkpoint-every", opt_.checkpoint_every, 1, 1000000);
+  RequireRange("--keep-checkpoints", opt_.keep_checkpoints, 1, 1000);
 }
 
 int64_t LearnerService::Run() {
@@ -111,6 +114,26 @@ int64_t LearnerService::Run() {
   const nn::PolicyNetConfig net_cfg = nn::FromProto(cfg.network());
   nn::PolicyNet net(net_cfg);
   PpoUpdater updater(ppo, &net);
+  CheckpointStore store(opt_.run_dir + "/checkpoints", opt_.keep_checkpoints);
+  int64_t update = 0;
+  if (opt_.resume) {
+    std::vector<std::string> skipped;
+    const auto loaded = store.LoadLatest(&net.layout(), &skipped);
+    for (const auto& s : skipped) spdlog::warn("skipped checkpoint {}", s);
+    if (!loaded) throw IoError("--resume: no usable checkpoint in " + store.dir());
+    update = Restore(loaded->checkpoint, &updater).update_count;
+    spdlog::info("resumed from {}: policy v{}, update {}, {} env steps", loaded->path, updater.version(), update,
+                 updater.env_steps());
+  } else if (!store.List().empty()) {
+    throw ConfigError("run '" + cfg.run_id() + "' already has checkpoints in " + store.dir() +
+                      ": pass --resume to continue it, or choose another --run");
+  }
+  io::TensorBoardWriter tb(opt_.run_dir + "/tb");
+  if (opt_.resume) tb.AddSessionStart(updater.env_steps());
+  auto save = [&] {
+    store.Save(updater, cfg, LearnerState{update, std::nullopt});
+    nn::SaveWeightsFile(weights_path, nn::ToWeightsProto(net, updater.version()));
+  };
 
   Writer<RunConfig> run_writer(*participant_, kRunTopic, run, "learner", tc);
   Writer<PolicyWeights> weights_writer(*participant_, kWeightsTopic, run, "learner", tc);
@@ -134,7 +157,7 @@ int64_t LearnerService::Run() {
   EpisodeWindow window;
   std::map<std::pair<uint32_t, uint32_t>, uint64_t> next_chunk;  // (actor, env) -> expected index
   std::map<uint32_t, Clock::time_point> actor_seen;
-  int64_t filled = 0, update = 0;
+  int64_t filled = 0;
   double lag_sum = 0;
   uint32_t lag_max = 0;
   auto last_beat = Clock::now() - std::chrono::hours(1);
@@ -243,7 +266,23 @@ int64_t LearnerService::Run() {
     spdlog::info("update {} v{}: {} env steps, return {:.2f}, success {:.2f}, H_mu {:.3f}, {:.0f} steps/s", update,
                  updater.version(), updater.env_steps(), metrics.episodes().mean_return(),
                  metrics.episodes().success_rate(), metrics.episodes().mean_final_entropy(), metrics.env_steps_per_s());
-    if (update % opt_.checkpoint_every == 0) nn::SaveWeightsFile(weights_path, nn::ToWeightsProto(net, updater.version()));
+    tb.AddScalars(updater.env_steps(), {{"loss/policy", metrics.policy_loss()},
+                                        {"loss/value", metrics.value_loss()},
+                                        {"loss/entropy", metrics.entropy()},
+                                        {"ppo/approx_kl", metrics.approx_kl()},
+                                        {"ppo/clip_fraction", metrics.clip_fraction()},
+                                        {"ppo/explained_variance", metrics.explained_variance()},
+                                        {"ppo/learning_rate", metrics.learning_rate()},
+                                        {"ppo/grad_norm", metrics.grad_norm()},
+                                        {"speed/env_steps_per_s", metrics.env_steps_per_s()},
+                                        {"speed/samples_per_s", metrics.samples_per_s()},
+                                        {"episode/return", metrics.episodes().mean_return()},
+                                        {"episode/success_rate", metrics.episodes().success_rate()},
+                                        {"episode/final_entropy", metrics.episodes().mean_final_entropy()},
+                                        {"episode/invalid_actions", metrics.episodes().mean_invalid_actions()},
+                                        {"actors/alive", static_cast<float>(metrics.actors_alive())},
+                                        {"actors/mean_policy_lag", metrics.mean_policy_lag()}});
+    if (update % opt_.checkpoint_every == 0) save();
     window = EpisodeWindow{};
     filled = 0;
     lag_sum = 0;
@@ -252,12 +291,12 @@ int64_t LearnerService::Run() {
     steps_at_last_update = updater.env_steps();
   }
   heartbeat(STATE_CHECKPOINTING);
-  nn::SaveWeightsFile(weights_path, nn::ToWeightsProto(net, updater.version()));
+  save();
   heartbeat(STATE_STOPPING);
   weights_writer.WaitForAcks(std::chrono::seconds(2));
   metrics_writer.WaitForAcks(std::chrono::seconds(2));
-  spdlog::info("run '{}' stopped after {} updates, {} env steps; weights in {}", run, update, updater.env_steps(),
-               weights_path);
+  spdlog::info("run '{}' stopped after {} updates, {} env steps; checkpoint in {}", run, update, updater.env_steps(),
+               store.dir());
   return update;
 }
 

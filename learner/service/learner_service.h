@@ -8,13 +8,17 @@
 //      counting every drop by reason; accepted chunks fill the rows of a batch of
 //      ppo.n_envs * ppo.n_steps / ppo.seq_len chunks (16 x 512 steps by default);
 //   3. for each full batch runs PpoUpdater::Update, publishes the new weights, TrainingMetrics on
-//      qs/metrics, appends them to <run_dir>/metrics.jsonl, and saves the weights to
-//      <run_dir>/checkpoints/weights.pb (atomic) every checkpoint_every updates;
+//      qs/metrics, appends them to <run_dir>/metrics.jsonl and as TensorBoard scalars to
+//      <run_dir>/tb/, and every checkpoint_every updates saves a checkpoint (weights, Adam
+//      state, counters, RNG, RunConfig; atomic, the last keep_checkpoints kept) to
+//      <run_dir>/checkpoints/ plus the bare weights to checkpoints/weights.pb (what qs-eval reads);
 //   4. publishes a LearnerStatus heartbeat every transport.heartbeat_period_s and counts
 //      actors alive from theirs.
 // While no chunks arrive it waits on a DDS waitset (no spinning). Run() returns after
 // ppo.total_steps env steps, or when shutdown is requested (SIGINT/SIGTERM in qs-learner),
-// after saving the weights.
+// after saving a checkpoint. With resume, it first restores the newest valid checkpoint of the
+// run (same version counter, schedule and RNG: actors keep going); without it, a run folder that
+// already holds checkpoints is refused (ConfigError) so nothing is overwritten.
 #pragma once
 
 #include <cstdint>
@@ -29,6 +33,8 @@ struct LearnerOptions {
   RunConfig config;
   std::string run_dir;
   int checkpoint_every = 10;  // updates
+  int keep_checkpoints = 5;
+  bool resume = false;
 };
 
 class LearnerService {

@@ -1,7 +1,9 @@
 // qs-learner: the learner service of one run (learner/service/learner_service.h).
+#include <filesystem>
 #include <iostream>
 
 #include "common/cli.h"
+#include "common/config.h"
 #include "common/logging.h"
 #include "common/transport/signal_shutdown.h"
 #include "common/transport/transport_flags.h"
@@ -17,7 +19,9 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--run", "NAME", "run id (overrides run_id); the DDS partition");
   cli.AddFlag("--steps", "N", "env steps to train for (overrides ppo.total_steps)");
   cli.AddFlag("--runs-dir", "DIR", "where run folders live", "runs");
-  cli.AddFlag("--checkpoint-every", "N", "save the weights every N updates", "10");
+  cli.AddFlag("--checkpoint-every", "N", "save a checkpoint every N updates", "10");
+  cli.AddFlag("--keep-checkpoints", "N", "checkpoints kept (the newest)", "5");
+  cli.AddSwitch("--resume", "continue the run from its newest checkpoint");
   cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
@@ -33,6 +37,20 @@ int Main(int argc, char** argv) {
   ApplyTransportFlags(cli, opt.config.mutable_transport());
   opt.run_dir = cli.Get("--runs-dir") + "/" + opt.config.run_id();
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
+  opt.keep_checkpoints = cli.GetInt("--keep-checkpoints");
+  opt.resume = cli.GetSwitch("--resume");
+  if (opt.resume) {
+    // The run's own saved config, unless the command line gives one: resuming continues the same run.
+    const std::string saved = cli.Get("--runs-dir") + "/" + opt.config.run_id() + "/config.pbtxt";
+    if (cli.GetAll("--config").empty() && std::filesystem::exists(saved)) {
+      RunConfig from_run;
+      LoadConfigFile(saved, &from_run);
+      ApplyOverrides(cli.GetAll("--set"), &from_run);
+      if (cli.Has("--steps")) from_run.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
+      ApplyTransportFlags(cli, from_run.mutable_transport());
+      opt.config = from_run;
+    }
+  }
   LearnerService service(opt, nullptr);  // validates before any DDS entity exists
   Participant participant(opt.config.transport(), "qs-learner");
   signals.Attach(&participant);

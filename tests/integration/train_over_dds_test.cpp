@@ -15,6 +15,7 @@
 #include "common/nn/weights_io.h"
 #include "common/transport/participant.h"
 #include "common/transport/reader.h"
+#include "learner/checkpoint_store.h"
 #include "proto/metrics.pb.h"
 #include "proto/status.pb.h"
 #include "tests/integration/process.h"
@@ -187,6 +188,97 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   ASSERT_NE(monitor_status, -1);
   EXPECT_TRUE(WIFEXITED(monitor_status) && WEXITSTATUS(monitor_status) == 0) << ReadFile(dir / "monitor.log");
   EXPECT_NE(ReadFile(dir / "monitor.log").find("\"topic\": \"qs/metrics\""), std::string::npos);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace qs
+
+namespace qs {
+namespace {
+
+// SIGTERM after update 2 leaves a checkpoint; --resume continues at the next update from weights
+// identical to it, and the actor, which waited meanwhile, keeps streaming.
+TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
+  namespace fs = std::filesystem;
+  using namespace std::chrono_literals;
+  const fs::path dir = fs::temp_directory_path() / ("qs_it_resume_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const uint32_t domain = TestDomain() + 2;
+  const std::string run = "it-resume";
+  std::string cfg = TinyConfig(run, domain);
+  cfg.replace(cfg.find("total_steps: 192"), 16, "total_steps: 6400");
+  { std::ofstream(dir / "tiny.pbtxt") << cfg; }
+
+  TransportConfig tc;
+  tc.set_domain_id(domain);
+  Participant participant(tc, "test");
+  Reader<TrainingMetrics> metrics(participant, kMetricsTopic, run, tc);
+  Reader<PolicyWeights> weights(participant, kWeightsTopic, run, tc);
+  std::vector<Received<TrainingMetrics>> m;
+  auto wait_update = [&](uint64_t at_least, std::chrono::seconds timeout) -> TrainingMetrics {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      m.clear();
+      metrics.Take(&m, 100ms);
+      for (const auto& r : m) {
+        if (r.message.update() >= at_least) return r.message;
+      }
+    }
+    return TrainingMetrics();
+  };
+
+  const std::vector<std::string> learner_args = {QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
+                                                 (dir / "runs").string(), "--checkpoint-every", "1"};
+  pid_t learner = testing::Spawn(learner_args, (dir / "learner.log").string());
+  const pid_t actor = testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain", std::to_string(domain)},
+                                     (dir / "actor.log").string());
+  ASSERT_GE(wait_update(2, 60s).update(), 2u) << "no second update; see " << dir;
+  kill(learner, SIGTERM);
+  const int status1 = testing::WaitExit(learner, 30s);
+  ASSERT_TRUE(status1 != -1 && WIFEXITED(status1) && WEXITSTATUS(status1) == 0) << "see " << dir;
+
+  // Starting again without --resume must refuse rather than overwrite the run.
+  const pid_t refused = testing::Spawn(learner_args, (dir / "refused.log").string());
+  const int status2 = testing::WaitExit(refused, 30s);
+  EXPECT_TRUE(status2 != -1 && WIFEXITED(status2) && WEXITSTATUS(status2) != 0);
+
+  // The newest checkpoint, as the resumed learner will read it.
+  std::string newest;
+  for (const auto& e : fs::directory_iterator(dir / "runs" / run / "checkpoints")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("ckpt-", 0) == 0 && e.path().extension() == ".pb" && name > newest) newest = name;
+  }
+  ASSERT_FALSE(newest.empty());
+  const Checkpoint ckpt = ReadCheckpointFile((dir / "runs" / run / "checkpoints" / newest).string());
+  const uint64_t v = ckpt.weights().version();
+  ASSERT_GE(v, 2u);
+
+  std::vector<std::string> resume_args = learner_args;
+  resume_args.push_back("--resume");
+  resume_args.push_back("--steps");
+  resume_args.push_back(std::to_string(64 * (v + 1)));  // exactly one more update
+  std::vector<Received<PolicyWeights>> drained;
+  weights.TakeAvailable(&drained, 64);
+  learner = testing::Spawn(resume_args, (dir / "learner2.log").string());
+  // The first weights the resumed learner publishes are the checkpoint's, bit for bit.
+  std::vector<Received<PolicyWeights>> w;
+  const auto deadline = std::chrono::steady_clock::now() + 30s;
+  while (w.empty() && std::chrono::steady_clock::now() < deadline) weights.Take(&w, 100ms);
+  ASSERT_FALSE(w.empty());
+  EXPECT_EQ(w.front().message.version(), v);
+  ASSERT_EQ(w.front().message.parameters_size(), ckpt.weights().parameters_size());
+  for (int i = 0; i < ckpt.weights().parameters_size(); ++i) {
+    ASSERT_EQ(w.front().message.parameters(i), ckpt.weights().parameters(i)) << i;
+  }
+  const TrainingMetrics next = wait_update(v + 1, 60s);
+  EXPECT_EQ(next.update(), v + 1);
+  EXPECT_EQ(next.policy_version(), v + 1);
+  EXPECT_EQ(next.env_steps(), static_cast<int64_t>(64 * (v + 1)));
+  const int status3 = testing::WaitExit(learner, 60s);
+  EXPECT_TRUE(status3 != -1 && WIFEXITED(status3) && WEXITSTATUS(status3) == 0) << "see " << dir;
+  testing::Stop(actor);
   fs::remove_all(dir);
 }
 
