@@ -13,6 +13,7 @@
 #include "common/nn/network_config.h"
 #include "common/nn/weights_io.h"
 #include "common/transport/reader.h"
+#include "common/transport/signal_shutdown.h"
 #include "common/transport/writer.h"
 #include "learner/ppo/rollout_chunk.h"
 #include "proto/episode.pb.h"
@@ -77,9 +78,17 @@ void ActorService::Run() {
   st->set_host(HostName());
   st->set_pid(getpid());
   st->set_envs(opt_.envs);
+  // Every heartbeat carries the current counters; they are updated where they change.
+  uint64_t version = 0;
+  int64_t env_steps = 0;
+  uint64_t episodes_done = 0;
   auto beat = [&](ProcessState state) {
     st->set_state(state);
     st->set_uptime_s(Seconds(start, Clock::now()));
+    st->set_policy_version(version);
+    st->set_env_steps(env_steps);
+    st->set_chunks_sent(chunks_sent_);
+    st->set_episodes_done(episodes_done);
     status.Write(hb);
   };
 
@@ -97,7 +106,6 @@ void ActorService::Run() {
   const ScenarioConfig scenario = ResolveScenario(cfg.scenario());
   const nn::PolicyNetConfig net_cfg = nn::FromProto(cfg.network());
   nn::PolicyNet net(net_cfg);
-  uint64_t version = 0;
   bool have_weights = false;
   while (!have_weights) {
     beat(STATE_WAITING);
@@ -121,8 +129,6 @@ void ActorService::Run() {
   std::vector<uint64_t> chunk_index(opt_.envs, 0), episode_id(opt_.envs, 0);
   std::vector<EpisodeRecord> finished;
   RolloutChunk chunk;
-  int64_t env_steps = 0;
-  uint64_t episodes_done = 0;
   auto last_beat = Clock::now();
   int64_t steps_at_beat = 0;
 
@@ -188,10 +194,6 @@ void ActorService::Run() {
     const auto now = Clock::now();
     if (Seconds(last_beat, now) >= transport_.heartbeat_period_s()) {
       st->set_steps_per_s(static_cast<float>((env_steps - steps_at_beat) / std::max(1e-9, Seconds(last_beat, now))));
-      st->set_env_steps(env_steps);
-      st->set_policy_version(version);
-      st->set_chunks_sent(chunks_sent_);
-      st->set_episodes_done(episodes_done);
       beat(STATE_RUNNING);
       last_beat = now;
       steps_at_beat = env_steps;
@@ -199,6 +201,7 @@ void ActorService::Run() {
   }
   beat(STATE_STOPPING);
   chunks.WaitForAcks(std::chrono::seconds(2));
+  ExitAfter(std::chrono::seconds(5), 0);  // nothing left to send; the DDS teardown must not hang us
 }
 
 }  // namespace qs

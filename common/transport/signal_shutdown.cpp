@@ -2,6 +2,9 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
 
 namespace qs {
 
@@ -31,6 +34,16 @@ SignalShutdown::~SignalShutdown() {
 void SignalShutdown::Attach(Participant* participant) {
   participant_.store(participant);
   if (signal_.load() != 0 && participant != nullptr) participant->RequestShutdown();  // arrived before attach
+}
+
+void ExitAfter(std::chrono::milliseconds timeout, int exit_code) {
+  std::thread([timeout, exit_code] {
+    std::this_thread::sleep_for(timeout);
+    spdlog::warn("DDS teardown did not finish within {} ms; exiting with {} (all state was saved)", timeout.count(),
+                 exit_code);
+    spdlog::default_logger()->flush();
+    std::_Exit(exit_code);
+  }).detach();
 }
 
 }  // namespace qs

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 
 #include "common/transport/participant.h"
@@ -30,5 +31,12 @@ class SignalShutdown {
   std::atomic<int> signal_{0};
   std::thread waiter_;
 };
+
+// Ends the process with exit_code after timeout if it has not exited by then. For the service
+// binaries once everything is saved and acknowledged: with Cyclone DDS 0.10, deleting a reader
+// after a remote peer was killed with SIGKILL can block for ever inside dds_delete (seen with
+// qs-learner after an actor was killed; docs/reliability.md), and a supervisor waiting for the
+// process must not hang with it.
+void ExitAfter(std::chrono::milliseconds timeout, int exit_code);
 
 }  // namespace qs

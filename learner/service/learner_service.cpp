@@ -15,6 +15,7 @@
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
 #include "common/transport/reader.h"
+#include "common/transport/signal_shutdown.h"
 #include "common/transport/transport_config.h"
 #include "common/transport/writer.h"
 #include "common/io/tensorboard.h"
@@ -297,6 +298,7 @@ int64_t LearnerService::Run() {
   metrics_writer.WaitForAcks(std::chrono::seconds(2));
   spdlog::info("run '{}' stopped after {} updates, {} env steps; checkpoint in {}", run, update, updater.env_steps(),
                store.dir());
+  ExitAfter(std::chrono::seconds(5), 0);  // everything is saved; the DDS teardown must not hang us
   return update;
 }
 

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <fcntl.h>
 #include <stdexcept>
 #include <string>
@@ -53,5 +55,26 @@ inline void Stop(pid_t pid, std::chrono::milliseconds grace = std::chrono::milli
     WaitExit(pid, std::chrono::milliseconds(5000));
   }
 }
+
+// SIGKILLs every process whose command line contains needle (cleanup after a failed test).
+inline void KillMatching(const std::string& needle) {
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (char& c : cmd) c = c == '\0' ? ' ' : c;
+    if (cmd.find(needle) != std::string::npos && std::stol(name) != getpid()) kill(static_cast<pid_t>(std::stol(name)), SIGKILL);
+  }
+}
+
+// Kills, when it goes out of scope, whatever a test started that is still running: a failed
+// ASSERT must not leave learners and actors behind.
+struct KillOnExit {
+  std::vector<std::string> needles;
+  ~KillOnExit() {
+    for (const auto& n : needles) KillMatching(n);
+  }
+};
 
 }  // namespace qs::testing

@@ -45,6 +45,7 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
   fs::create_directories(dir);
   const uint32_t domain = TestDomain();
   const std::string run = "it-three-updates";
+  testing::KillOnExit cleanup{{"--domain " + std::to_string(domain) + " ", dir.string()}};
   { std::ofstream(dir / "tiny.pbtxt") << TinyConfig(run, domain); }
 
   // The test listens like any subscriber would (qs-monitor does the same).
@@ -147,10 +148,11 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   fs::create_directories(dir);
   const uint32_t domain = TestDomain() + 1;
   const std::string run = "it-supervised";
+  testing::KillOnExit cleanup{{"--domain " + std::to_string(domain) + " ", dir.string()}};
   std::string cfg = TinyConfig(run, domain);
   { std::ofstream(dir / "tiny.pbtxt") << cfg; }
   const pid_t train = testing::Spawn({QS_TRAIN_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
-                                      (dir / "runs").string(), "--actors", "2", "--envs", "1", "--steps", "640"},
+                                      (dir / "runs").string(), "--actors", "2", "--envs", "1", "--steps", "1280"},
                                      (dir / "train.log").string());
   // The monitor sees metrics once the first update is done.
   const pid_t monitor = testing::Spawn({QS_MONITOR_BIN, "--run", run, "--domain", std::to_string(domain), "--once",
@@ -165,7 +167,8 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
       if (name.find_first_not_of("0123456789") != std::string::npos) continue;
       std::string cmd = ReadFile(entry.path() / "cmdline");
       std::replace(cmd.begin(), cmd.end(), '\0', ' ');
-      if (cmd.find("qs-actor") != std::string::npos && cmd.find(run) != std::string::npos &&
+      // This test's actor 0 only: other runs (a concurrent CI run, say) may use the same names.
+      if (cmd.find("qs-actor") != std::string::npos && cmd.find("--domain " + std::to_string(domain) + " ") != std::string::npos &&
           cmd.find("--actor-id 0 ") != std::string::npos) {
         victim = static_cast<pid_t>(std::stol(name));
       }
@@ -173,10 +176,17 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
     if (victim == 0) std::this_thread::sleep_for(50ms);
   }
   ASSERT_NE(victim, 0) << "actor 0 never started; see " << dir;
-  std::this_thread::sleep_for(800ms);
+  // Kill it mid-run: once the first update is done (it has streamed chunks), before the last.
+  for (int i = 0; i < 1200 && ReadFile(dir / "train.log").find("update 1 ") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(50ms);
+  }
   kill(victim, SIGKILL);
   const int train_status = testing::WaitExit(train, 150s);
-  if (train_status == -1) testing::Stop(train);
+  if (train_status == -1) {
+    testing::Stop(train);
+    testing::KillMatching("--domain " + std::to_string(domain) + " ");  // children left behind
+    testing::KillMatching(dir.string());
+  }
   const int monitor_status = testing::WaitExit(monitor, 30s);
   if (monitor_status == -1) testing::Stop(monitor);
   const std::string log = ReadFile(dir / "train.log");
@@ -184,7 +194,7 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   EXPECT_TRUE(WIFEXITED(train_status) && WEXITSTATUS(train_status) == 0) << log;
   EXPECT_NE(log.find("actor 0 (pid " + std::to_string(victim) + ") died (signal 9)"), std::string::npos) << log;
   EXPECT_NE(log.find("restarting"), std::string::npos) << log;
-  EXPECT_NE(log.find("update 10"), std::string::npos) << log;
+  EXPECT_NE(log.find("update 20 "), std::string::npos) << log;
   ASSERT_NE(monitor_status, -1);
   EXPECT_TRUE(WIFEXITED(monitor_status) && WEXITSTATUS(monitor_status) == 0) << ReadFile(dir / "monitor.log");
   EXPECT_NE(ReadFile(dir / "monitor.log").find("\"topic\": \"qs/metrics\""), std::string::npos);
@@ -207,6 +217,7 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   fs::create_directories(dir);
   const uint32_t domain = TestDomain() + 2;
   const std::string run = "it-resume";
+  testing::KillOnExit cleanup{{"--domain " + std::to_string(domain), dir.string()}};
   std::string cfg = TinyConfig(run, domain);
   cfg.replace(cfg.find("total_steps: 192"), 16, "total_steps: 6400");
   { std::ofstream(dir / "tiny.pbtxt") << cfg; }
