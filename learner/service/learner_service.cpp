@@ -169,6 +169,18 @@ int64_t LearnerService::Run() {
   std::vector<Received<Heartbeat>> beats;
   std::string detail;
 
+  // Episode summaries and heartbeats: taken between chunks and again right after an update (which
+  // takes seconds), so the metrics count the actors alive now.
+  auto take_side_topics = [&] {
+    eps.clear();
+    episode_reader.TakeAvailable(&eps, 256);
+    for (const auto& e : eps) window.Add(e.message);
+    beats.clear();
+    status_reader.TakeAvailable(&beats, 256);
+    for (const auto& b : beats) {
+      if (b.message.has_actor()) actor_seen[b.message.actor().actor_id()] = Clock::now();
+    }
+  };
   auto heartbeat = [&](ProcessState state) {
     Heartbeat hb;
     hb.set_run_id(run);
@@ -217,14 +229,7 @@ int64_t LearnerService::Run() {
       CopyChunkToBatchRow(c, filled++, &batch);
       if (filled == rows) break;
     }
-    eps.clear();
-    episode_reader.TakeAvailable(&eps, 256);
-    for (const auto& e : eps) window.Add(e.message);
-    beats.clear();
-    status_reader.TakeAvailable(&beats, 256);
-    for (const auto& b : beats) {
-      if (b.message.has_actor()) actor_seen[b.message.actor().actor_id()] = Clock::now();
-    }
+    take_side_topics();
     if (Seconds(last_beat, Clock::now()) >= tc.heartbeat_period_s()) {
       heartbeat(filled == 0 && chunks.empty() ? STATE_WAITING : STATE_RUNNING);
       last_beat = Clock::now();
@@ -236,6 +241,7 @@ int64_t LearnerService::Run() {
     ++update;
     if (s.skipped) spdlog::warn("update {} skipped, weights kept: {}", update, s.skip_reason);
     weights_writer.Write(nn::ToWeightsProto(net, updater.version()));
+    take_side_topics();
     const auto now = Clock::now();
     metrics.set_run_id(run);
     metrics.set_update(update);
