@@ -10,6 +10,7 @@
 #include "actor/service/rollout_collector.h"
 #include "actor/world/scenario.h"
 #include "common/config.h"
+#include "common/host.h"
 #include "common/nn/network_config.h"
 #include "common/nn/weights_io.h"
 #include "common/transport/reader.h"
@@ -25,11 +26,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-
-std::string HostName() {
-  char buf[256] = {0};
-  return gethostname(buf, sizeof(buf) - 1) == 0 ? std::string(buf) : std::string("unknown");
-}
 
 // Takes every available weights message and loads the newest one that fits the network.
 // Returns true if the net changed.

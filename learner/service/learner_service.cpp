@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "common/config.h"
+#include "common/host.h"
 #include "common/error.h"
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
@@ -32,11 +33,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-
-std::string HostName() {
-  char buf[256] = {0};
-  return gethostname(buf, sizeof(buf) - 1) == 0 ? std::string(buf) : std::string("unknown");
-}
 
 // Episodes that ended since the last metrics message.
 struct EpisodeWindow {

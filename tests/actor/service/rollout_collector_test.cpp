@@ -7,22 +7,10 @@
 #include "actor/world/scenario.h"
 #include "learner/ppo/gae.h"
 #include "learner/ppo/minibatch.h"
+#include "tests/reference/reference_config.h"
 
 namespace qs {
 namespace {
-
-// A narrow network over the real 84x84 observations: fast, same code paths.
-nn::PolicyNetConfig SmallNet() {
-  nn::PolicyNetConfig c;
-  c.conv1_channels = 4;
-  c.conv2_channels = 4;
-  c.conv3_channels = 4;
-  c.encoder_features = 16;
-  c.action_features = 8;
-  c.lstm_hidden = 16;
-  c.head_hidden = 8;
-  return c;
-}
 
 struct Fixture {
   EnvConfig env_cfg;
@@ -32,7 +20,7 @@ struct Fixture {
   explicit Fixture(int max_steps) {
     env_cfg.set_max_steps(max_steps);
     envs = std::make_unique<BatchedEnv>(ScenarioPreset("multi-room"), env_cfg, 3, 500, 1);
-    net = std::make_unique<nn::PolicyNet>(SmallNet());
+    net = std::make_unique<nn::PolicyNet>(testing::ReferenceConfig());  // narrow: fast, same code paths
     batch.Allocate(3, 32, 8, 84, 9, 16);
   }
 };
