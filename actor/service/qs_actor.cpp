@@ -1,10 +1,12 @@
 // qs-actor: one actor process with K environments; joins a run by id (actor/service/actor_service.h).
+#include <omp.h>
 #include <unistd.h>
 
 #include <iostream>
 
 #include "actor/service/actor_service.h"
 #include "common/cli.h"
+#include "common/config.h"
 #include "common/error.h"
 #include "common/logging.h"
 #include "common/transport/signal_shutdown.h"
@@ -20,7 +22,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--run", "NAME", "run id to join (the learner's run_id)");
   cli.AddFlag("--actor-id", "N", "this actor's id; seeds its worlds (distinct per actor)", "0");
   cli.AddFlag("--envs", "K", "environments in this process", "4");
-  cli.AddFlag("--threads", "N", "env-stepping threads", "1");
+  cli.AddFlag("--threads", "N", "threads for env stepping and the policy network (one per core given to this actor)", "1");
   cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
@@ -35,6 +37,11 @@ int Main(int argc, char** argv) {
   opt.actor_id = static_cast<uint32_t>(cli.GetU64("--actor-id"));
   opt.envs = cli.GetInt("--envs");
   opt.threads = cli.GetInt("--threads");
+  // The network's OpenMP threads follow --threads too. With OpenMP's default of one thread per
+  // core, an actor's idle worker spun between the network's layers and during the whole env step:
+  // 3/4 of its CPU went to spinning, taken from the learner and the other actors on the host.
+  RequireRange("--threads", opt.threads, 1, 256);
+  omp_set_num_threads(opt.threads);
   SetupLogging("actor-" + std::to_string(opt.actor_id), cli.Get("--log-level"));
   TransportConfig transport;
   ApplyTransportFlags(cli, &transport);

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       {"env", qs::bench::RunEnvBench},
       {"nn", qs::bench::RunNnBench},
       {"transport", qs::bench::RunTransportBench},
+      {"train", qs::bench::RunTrainBench},
   };
   auto usage = [&] {
     std::fprintf(stderr, "usage: qs-bench <what> [options]   (qs-bench <what> --help for its options)\n  what:");
@@ -26,8 +27,10 @@ int main(int argc, char** argv) {
   }
   const auto it = benches.find(argv[1]);
   if (it == benches.end()) {
-    std::fprintf(stderr, "qs-bench: unknown benchmark '%s'\n", argv[1]);
-    usage();
+    // One line, as every binary's bad command line (common/cli.h RunMain).
+    std::string names;
+    for (const auto& [name, fn] : benches) names += " " + name;
+    std::fprintf(stderr, "qs-bench: unknown benchmark '%s' (one of:%s)\n", argv[1], names.c_str());
     return 2;
   }
   try {

@@ -31,6 +31,7 @@
 #include "common/nn/policy_net.h"
 #include "common/random.h"
 #include "deploy/bench/benches.h"
+#include "deploy/bench/random_batch.h"
 #include "deploy/bench/report.h"
 #include "learner/optim/adam.h"
 #include "learner/optim/grad_clip.h"
@@ -102,17 +103,6 @@ class TorchServer {
   FILE* out_ = nullptr;
   bool ok_ = false;
 };
-
-void FillRandomBatch(RolloutBatch* b, Rng& rng) {
-  for (auto& v : b->obs) v = static_cast<uint8_t>(rng.NextU64());
-  for (auto& v : b->action_vec) v = static_cast<float>(rng.Uniform());
-  for (auto& v : b->actions) v = static_cast<int32_t>(rng.Below(6));
-  for (auto& v : b->logp) v = -1.79f;
-  for (auto& v : b->values) v = static_cast<float>(rng.Uniform(-1, 1));
-  for (auto& v : b->rewards) v = static_cast<float>(rng.Uniform(-0.1, 0.5));
-  for (int64_t e = 0; e < b->envs; ++e) b->episode_start[b->row(e, 0)] = 1;
-  b->truncated[b->row(0, b->steps - 1)] = 1;
-}
 
 }  // namespace
 

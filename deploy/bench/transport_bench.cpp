@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "common/config.h"
+#include "common/host.h"
 #include "common/transport/participant.h"
 #include "common/transport/reader.h"
 #include "common/transport/transport_config.h"
@@ -225,15 +226,8 @@ struct Rate {
   bool ok = false;
 };
 
-std::string SelfExe() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw IoError("readlink /proc/self/exe failed");
-  return std::string(buf, static_cast<size_t>(n));
-}
-
 Rate RunOurs(const Options& o, const std::string& run) {
-  const std::string exe = SelfExe();
+  const std::string exe = SelfExecutable();
   auto args = [&](const char* role) {
     return std::vector<std::string>{exe, "transport", "--role", role, "--run", run, "--domain",
                                     std::to_string(o.domain), "--profile", o.profile, "--queue-depth",

@@ -84,6 +84,10 @@ int RunLauncher(const LaunchOptions& o) {
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
 
+  // The learner, the actors and qs-train share these cores. OpenMP threads that wait by spinning
+  // (libgomp's default) burn the CPU the other processes need; waiting threads sleep instead.
+  // libgomp reads this when a process starts, so it is set for the children here.
+  setenv("OMP_WAIT_POLICY", "PASSIVE", /*overwrite=*/0);
   const pid_t learner = Spawn({learner_bin, "--config", config_path, "--runs-dir", o.runs_dir, "--checkpoint-every",
                                std::to_string(o.checkpoint_every)},
                               run_dir + "/logs/learner.log");

@@ -15,6 +15,7 @@
 
 #include "common/cli.h"
 #include "common/error.h"
+#include "common/host.h"
 #include "common/logging.h"
 #include "common/transport/transport_flags.h"
 #include "deploy/train/in_process_trainer.h"
@@ -25,13 +26,6 @@ namespace {
 
 // The first run of a new user: 4 updates of the thesis's batch, a few minutes on two cores.
 constexpr int64_t kDefaultSteps = 4 * 16 * 512;
-
-std::string OwnDirectory() {
-  char buf[PATH_MAX] = {0};
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) throw IoError("cannot find qs-train's own path (/proc/self/exe)");
-  return std::filesystem::path(std::string(buf, n)).parent_path().string();
-}
 
 int Main(int argc, char** argv) {
   // Block SIGINT/SIGTERM before any thread exists: the launcher waits for them itself and
@@ -88,7 +82,7 @@ int Main(int argc, char** argv) {
   LaunchOptions opt;
   opt.config = cfg;
   opt.runs_dir = cli.Get("--runs-dir");
-  opt.bin_dir = OwnDirectory();
+  opt.bin_dir = SelfDirectory();
   opt.actors = cli.GetInt("--actors");
   opt.envs_per_actor = cli.Has("--envs") ? cli.GetInt("--envs")
                                          : std::max(1, static_cast<int>((cfg.ppo().n_envs() + opt.actors - 1) / opt.actors));

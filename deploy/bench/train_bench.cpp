@@ -1,0 +1,239 @@
+// qs-bench train: end-to-end training speed (env steps per second consumed by the learner) of
+// qs-train with a learner and N actors on this machine, beside each component's own rate.
+//
+//   qs-bench train [--config F] [--set k=v]... [--actors N] [--envs K] [--updates U] [--reps R]
+//
+// Components, measured first in this process, each the median of --reps repetitions:
+//   env_steps_per_s_1core:     BatchedEnv::Step of K envs on one thread, random valid actions;
+//   act_steps_per_s_1thread:   PolicyNet::Act on K envs (sampling), one OpenMP thread;
+//   actor_steps_per_s_1core:   RolloutCollector::Collect of K envs x seq_len steps on one thread:
+//                              what one qs-actor process does per core, less the DDS writes;
+//   learner_update_seconds:    one PpoUpdater::Update over the run's batch (n_envs x n_steps,
+//                              n_epochs) with all OpenMP threads, on random well-formed data;
+//   ideal_env_steps_per_s:     what the cores could sustain if both kinds of work shared them
+//                              with no loss: cores / (1/actor rate + threads x update s / batch).
+// End to end: `qs-train --actors N --envs K --steps (U + 1) x batch` as a child process (the
+// binaries beside this one), on a run folder in /tmp that is removed afterwards; the figure is
+// the median of the learner's per-update env_steps_per_s over updates 2 .. U + 1 (update 1
+// includes start-up), printed with the ideal rate as its baseline.
+#include <fcntl.h>
+#include <omp.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "actor/env/batched_env.h"
+#include "actor/service/rollout_collector.h"
+#include "actor/world/scenario.h"
+#include "common/cli.h"
+#include "common/config.h"
+#include "common/error.h"
+#include "common/host.h"
+#include "common/nn/network_config.h"
+#include "common/nn/policy_net.h"
+#include "common/random.h"
+#include "deploy/bench/benches.h"
+#include "deploy/bench/random_batch.h"
+#include "deploy/bench/report.h"
+#include "learner/ppo/ppo_config.h"
+#include "learner/ppo/ppo_updater.h"
+
+extern char** environ;
+
+namespace qs::bench {
+namespace {
+
+// Runs argv with stdout and stderr to log_path and waits; returns the exit status.
+int RunChild(const std::vector<std::string>& argv, const std::string& log_path) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw IoError("cannot start " + argv[0] + ": " + std::strerror(rc));
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+// One number from a metrics.jsonl line ("key": value), or NaN.
+double JsonNumber(const std::string& line, const std::string& key) {
+  const std::string pat = "\"" + key + "\": ";
+  const size_t at = line.find(pat);
+  return at == std::string::npos ? std::nan("") : std::strtod(line.c_str() + at + pat.size(), nullptr);
+}
+
+}  // namespace
+
+int RunTrainBench(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_s{"qs-bench train"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  CommandLine cli("qs-bench train", "End-to-end env steps/s of qs-train (learner + N actors), beside each component's rate.");
+  cli.AddRunConfigFlags();
+  cli.AddFlag("--actors", "N", "actor processes", "2");
+  cli.AddFlag("--envs", "K", "envs per actor", "8");
+  cli.AddFlag("--updates", "U", "timed updates (one more is run first and not counted)", "4");
+  cli.AddFlag("--reps", "R", "repetitions of each component measurement", "3");
+  cli.AddSwitch("--no-end-to-end", "only the component rates");
+  cli.Parse(static_cast<int>(argv.size()), argv.data());
+  if (cli.help()) {
+    std::printf("%s", cli.Usage().c_str());
+    return 0;
+  }
+  const int actors = cli.GetInt("--actors"), envs = cli.GetInt("--envs"), updates = cli.GetInt("--updates"),
+            reps = cli.GetInt("--reps");
+  RequireRange("--actors", actors, 1, 64);
+  RequireRange("--envs", envs, 1, 256);
+  RequireRange("--updates", updates, 1, 1000);
+  RequireRange("--reps", reps, 1, 100);
+  const RunConfig cfg = cli.LoadRunConfig();
+  const PpoConfig& ppo = cfg.ppo();
+  ValidatePpo(ppo);
+  const int64_t batch_steps = static_cast<int64_t>(ppo.n_envs()) * ppo.n_steps();
+  const int cores = omp_get_num_procs(), threads = omp_get_max_threads();
+  const std::string extra = "\"actors\": " + std::to_string(actors) + ", \"envs_per_actor\": " + std::to_string(envs) +
+                            ", \"cores\": " + std::to_string(cores) + ", \"epochs\": " + std::to_string(ppo.n_epochs()) +
+                            ", \"batch_steps\": " + std::to_string(batch_steps);
+  const ScenarioConfig scenario = ResolveScenario(cfg.scenario());
+  const nn::PolicyNetConfig net_cfg = nn::FromProto(cfg.network());
+  Rng rng(7);
+
+  // 1. The actor's work on one core: env steps, Act, and both together as qs-actor runs them.
+  omp_set_num_threads(1);
+  nn::PolicyNet act_net(net_cfg);
+  std::vector<double> env_rate, act_rate, actor_rate;
+  {
+    BatchedEnv benv(scenario, cfg.env(), envs, cfg.seeds().train_base(), 0);
+    benv.Reset();
+    std::vector<int> actions(envs);
+    const int steps = 128;
+    for (int r = 0; r < reps; ++r) {
+      const double t0 = NowSeconds();
+      for (int t = 0; t < steps; ++t) {
+        for (int e = 0; e < envs; ++e) actions[e] = static_cast<int>(rng.Below(net_cfg.n_actions));
+        benv.Step(actions);
+      }
+      env_rate.push_back(steps * envs / (NowSeconds() - t0));
+    }
+  }
+  {
+    const int64_t S = net_cfg.image_size, V = net_cfg.action_vector_size, H = net_cfg.lstm_hidden;
+    std::vector<uint8_t> obs(envs * 3 * S * S), starts(envs, 0);
+    for (auto& v : obs) v = static_cast<uint8_t>(rng.NextU64());
+    std::vector<float> av(envs * V, 0.5f), h(envs * H, 0.0f), c(envs * H, 0.0f), logp(envs), value(envs);
+    std::vector<int32_t> action(envs);
+    const int calls = 64;
+    for (int r = 0; r <= reps; ++r) {  // the first repetition warms up the workspaces
+      const double t0 = NowSeconds();
+      for (int i = 0; i < calls; ++i)
+        act_net.Act({nn::PackedObs(obs.data(), av.data(), S), starts.data(), h.data(), c.data(), envs},
+                    {h.data(), c.data(), action.data(), logp.data(), value.data(), nullptr}, nn::ActMode::kSample, &rng);
+      if (r > 0) act_rate.push_back(calls * envs / (NowSeconds() - t0));
+    }
+  }
+  {
+    BatchedEnv benv(scenario, cfg.env(), envs, cfg.seeds().train_base(), 0);
+    RolloutCollector collector(&benv, &act_net, 11);
+    RolloutBatch batch;
+    batch.Allocate(envs, ppo.seq_len(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
+                   net_cfg.lstm_hidden);
+    std::vector<EpisodeRecord> finished;
+    for (int r = 0; r < reps; ++r) {
+      const double t0 = NowSeconds();
+      collector.Collect(&batch, &finished);
+      actor_rate.push_back(envs * ppo.seq_len() / (NowSeconds() - t0));
+    }
+  }
+  omp_set_num_threads(threads);
+  const double actor_1core = Median(actor_rate);
+  Print({"train", "env_steps_per_s_1core", "steps/s", Median(env_rate), "", 0, reps, extra});
+  Print({"train", "act_steps_per_s_1thread", "steps/s", Median(act_rate), "", 0, reps, extra});
+  Print({"train", "actor_steps_per_s_1core", "steps/s", actor_1core, "", 0, reps, extra});
+
+  // 2. The learner's update over the run's batch, all threads.
+  std::vector<double> update_s;
+  {
+    nn::PolicyNet net(net_cfg);
+    PpoUpdater updater(ppo, &net);
+    RolloutBatch batch;
+    batch.Allocate(ppo.n_envs(), ppo.n_steps(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
+                   net_cfg.lstm_hidden);
+    FillRandomBatch(&batch, rng);
+    for (int r = 0; r < reps; ++r) {
+      const UpdateStats s = updater.Update(batch);
+      if (s.skipped) throw std::runtime_error("benchmark update skipped: " + s.skip_reason);
+      update_s.push_back(s.seconds);
+    }
+  }
+  const double update_seconds = Median(update_s);
+  Print({"train", "learner_update_seconds", "s", update_seconds, "", 0, reps,
+         extra + ", \"threads\": " + std::to_string(threads)});
+  Print({"train", "learner_env_steps_per_s", "steps/s", batch_steps / update_seconds, "", 0, reps,
+         extra + ", \"threads\": " + std::to_string(threads)});
+  const double ideal = cores / (1.0 / actor_1core + threads * update_seconds / batch_steps);
+  Print({"train", "ideal_env_steps_per_s", "steps/s", ideal, "", 0, 0, extra});
+  if (cli.GetSwitch("--no-end-to-end")) return 0;
+
+  // 3. End to end: qs-train as a user runs it.
+  const std::string bin_dir = SelfDirectory();
+  char tmpl[] = "/tmp/qs-bench-train-XXXXXX";
+  if (!mkdtemp(tmpl)) throw IoError("cannot create a folder in /tmp");
+  const std::string dir = tmpl;
+  std::vector<std::string> child{bin_dir + "/qs-train", "--runs-dir", dir, "--run", "bench-train",
+                                 "--actors", std::to_string(actors), "--envs", std::to_string(envs),
+                                 "--steps", std::to_string((updates + 1) * batch_steps), "--checkpoint-every", "1000"};
+  if (cli.Has("--config")) child.insert(child.end(), {"--config", cli.Get("--config")});
+  for (const auto& s : cli.GetAll("--set")) child.insert(child.end(), {"--set", s});
+  // A domain of its own, so that other runs on this host are not disturbed (and do not disturb).
+  child.insert(child.end(), {"--domain", std::to_string(100 + getpid() % 100)});
+  const int status = RunChild(child, dir + "/qs-train.log");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error("qs-train failed (status " + std::to_string(status) + "); see " + dir + "/qs-train.log");
+  }
+  std::ifstream metrics(dir + "/bench-train/metrics.jsonl");
+  std::vector<double> rates;
+  double first_steps = 0, first_wall = 0, last_steps = 0, last_wall = 0, lag = 0;
+  for (std::string line; std::getline(metrics, line);) {
+    const double u = JsonNumber(line, "update");
+    if (u == 1) {
+      first_steps = JsonNumber(line, "env_steps");
+      first_wall = JsonNumber(line, "wall_time_s");
+      continue;
+    }
+    rates.push_back(JsonNumber(line, "env_steps_per_s"));
+    lag += JsonNumber(line, "mean_policy_lag");
+    last_steps = JsonNumber(line, "env_steps");
+    last_wall = JsonNumber(line, "wall_time_s");
+  }
+  if (rates.size() < static_cast<size_t>(updates)) {
+    throw std::runtime_error("qs-train wrote " + std::to_string(rates.size() + 1) + " updates, expected " +
+                             std::to_string(updates + 1) + "; see " + dir);
+  }
+  const double e2e = Median(rates);
+  Line l{"train", "end_to_end_env_steps_per_s", "steps/s", e2e, "ideal_env_steps_per_s", e2e / ideal,
+         static_cast<int>(rates.size()),
+         extra + ", \"mean_over_updates\": " + std::to_string((last_steps - first_steps) / (last_wall - first_wall)) +
+             ", \"mean_policy_lag\": " + std::to_string(lag / rates.size())};
+  Print(l);
+  std::filesystem::remove_all(dir);
+  return 0;
+}
+
+}  // namespace qs::bench
