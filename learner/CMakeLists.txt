@@ -1,4 +1,5 @@
-# qs_learner: PPO (rollout batch, GAE, minibatches, losses), optimiser, checkpoints, the service.
+# qs_learner: PPO (rollout batch, GAE, minibatches, losses), optimiser, checkpoints, the service,
+# the rollout store; qs_replay: the qs-replay tool.
 add_library(qs_learner STATIC
   checkpoint_store.cpp
   optim/adam.cpp
@@ -13,3 +14,4 @@ add_library(qs_learner STATIC
 target_include_directories(qs_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs_learner PUBLIC qs_common)
 add_subdirectory(service)
+add_subdirectory(replay)

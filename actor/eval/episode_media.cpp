@@ -15,17 +15,6 @@ namespace {
 constexpr double kPanelPxPerM = 40.0;  // figure panels: 400 px for the 10 m floor
 constexpr int kTile = 336;             // video tiles: 2x the 168 px depth, 4x the 84 px maps
 
-void Label(cv::Mat* img, const std::string& text, cv::Point at, double scale = 0.55) {
-  cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
-  cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
-}
-
-cv::Mat Fit(const cv::Mat& img, int size) {
-  cv::Mat out;
-  cv::resize(img, out, cv::Size(size, size), 0, 0, cv::INTER_NEAREST);
-  return out;
-}
-
 }  // namespace
 
 EpisodeMedia::EpisodeMedia(MediaOptions options) : o_(std::move(options)) {}
@@ -66,7 +55,7 @@ void EpisodeMedia::Snapshot(const SearchEnv& env) {
     DrawTrajectory(poses_, kPanelPxPerM, env.world().size_y, &panel);
     char text[96];
     std::snprintf(text, sizeof text, "t = %d   H_mu = %.3f", step_, env.belief().mean_entropy());
-    Label(&panel, text, cv::Point(8, 22));
+    DrawLabel(&panel, text, cv::Point(8, 22));
     panels_.push_back(panel);
     break;  // equal snapshot steps (tiny budgets) give one panel
   }
@@ -75,21 +64,21 @@ void EpisodeMedia::Snapshot(const SearchEnv& env) {
 cv::Mat EpisodeMedia::VideoFrame(const SearchEnv& env, const std::vector<Pose>& poses, const std::string& caption) {
   const DepthCamera& cam = env.camera();
   const Observation& o = env.observation();
-  cv::Mat depth = Fit(DrawDepth(env.depth().data(), cam.width(), cam.height(), env.config().camera().depth_max()), kTile);
-  cv::Mat local = Fit(DrawObservationImage(o.local_map.data(), o.size, 1), kTile);
-  cv::Mat global = Fit(DrawObservationImage(o.global_map.data(), o.size, 1), kTile);
+  cv::Mat depth = FitSquare(DrawDepth(env.depth().data(), cam.width(), cam.height(), env.config().camera().depth_max()), kTile);
+  cv::Mat local = FitSquare(DrawObservationImage(o.local_map.data(), o.size, 1), kTile);
+  cv::Mat global = FitSquare(DrawObservationImage(o.global_map.data(), o.size, 1), kTile);
   cv::Mat top = DrawEntropyTopDown(env.world(), env.belief(), kTile / env.world().size_x);
   DrawTrajectory(poses, kTile / env.world().size_x, env.world().size_y, &top);
-  top = Fit(top, kTile);
-  Label(&depth, "depth", cv::Point(6, 20));
-  Label(&local, "local entropy map", cv::Point(6, 20));
-  Label(&global, "global entropy map", cv::Point(6, 20));
-  Label(&top, "top-down (privileged)", cv::Point(6, 20));
+  top = FitSquare(top, kTile);
+  DrawLabel(&depth, "depth", cv::Point(6, 20));
+  DrawLabel(&local, "local entropy map", cv::Point(6, 20));
+  DrawLabel(&global, "global entropy map", cv::Point(6, 20));
+  DrawLabel(&top, "top-down (privileged)", cv::Point(6, 20));
   cv::Mat row;
   cv::hconcat(std::vector<cv::Mat>{depth, local, global, top}, row);
   cv::Mat frame(row.rows + 32, row.cols, CV_8UC3, cv::Scalar(255, 255, 255));
   row.copyTo(frame(cv::Rect(0, 32, row.cols, row.rows)));
-  Label(&frame, caption, cv::Point(8, 23), 0.65);
+  DrawLabel(&frame, caption, cv::Point(8, 23), 0.65);
   return frame;
 }
 
@@ -105,7 +94,7 @@ void EpisodeMedia::OnEnd(const SearchEnv& env) {
   cv::hconcat(parts, strip);
   cv::Mat fig(strip.rows + 36, strip.cols, CV_8UC3, cv::Scalar(255, 255, 255));
   strip.copyTo(fig(cv::Rect(0, 36, strip.cols, strip.rows)));
-  Label(&fig, o_.title + "   (path light to dark = early to late; entropy light = 1 bit, dark = 0)", cv::Point(8, 25), 0.65);
+  DrawLabel(&fig, o_.title + "   (path light to dark = early to late; entropy light = 1 bit, dark = 0)", cv::Point(8, 25), 0.65);
   WritePng(o_.trajectory_png, fig);
 }
 

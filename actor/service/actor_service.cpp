@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <deque>
 #include <memory>
 
 #include "actor/env/batched_env.h"
@@ -145,6 +146,9 @@ void ActorService::Run() {
     finished.clear();
     collector.Collect(&batch, &finished);
     env_steps += opt_.envs * L;
+    // Ids of the episodes that ended in this batch, per env in the order they ended (the order of
+    // `finished`), so that each EpisodeSummary names its episode as the chunks do.
+    std::vector<std::deque<uint64_t>> ended(opt_.envs);
     for (int e = 0; e < opt_.envs; ++e) {
       ChunkFromBatchRow(batch, e, &chunk);
       chunk.set_run_id(opt_.run_id);
@@ -156,6 +160,7 @@ void ActorService::Run() {
         const int64_t r = batch.row(e, t);
         if (t > 0 && batch.episode_start[r]) ++episode_id[e];
         chunk.add_episode_ids(episode_id[e]);
+        if (batch.terminated[r] || batch.truncated[r]) ended[e].push_back(episode_id[e]);
       }
       if (batch.terminated[batch.row(e, L - 1)] || batch.truncated[batch.row(e, L - 1)]) ++episode_id[e];
       while (!chunks.Write(chunk)) {  // queue full: the learner is busy or gone; wait, never drop
@@ -169,6 +174,10 @@ void ActorService::Run() {
       s.set_run_id(opt_.run_id);
       s.set_actor_id(opt_.actor_id);
       s.set_env_id(rec.env);
+      if (!ended[rec.env].empty()) {
+        s.set_episode_id(ended[rec.env].front());
+        ended[rec.env].pop_front();
+      }
       s.set_seed(rec.seed);
       s.set_policy_version(acting_version);
       s.set_steps(rec.steps);

@@ -64,6 +64,17 @@ void DrawArrow(const Pose& p, double s, double height_m, const cv::Scalar& colou
 
 }  // namespace
 
+void DrawLabel(cv::Mat* img, const std::string& text, cv::Point at, double scale) {
+  cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
+  cv::putText(*img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+}
+
+cv::Mat FitSquare(const cv::Mat& img, int size) {
+  cv::Mat out;
+  cv::resize(img, out, cv::Size(size, size), 0, 0, cv::INTER_NEAREST);
+  return out;
+}
+
 cv::Mat DrawWorldTopDown(const World& w, double s) {
   cv::Mat img(static_cast<int>(std::lround(w.size_y * s)), static_cast<int>(std::lround(w.size_x * s)), CV_8UC3,
               cv::Scalar(245, 245, 245));

@@ -5,6 +5,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <string>
 #include <vector>
 
 #include "actor/belief/belief_map.h"
@@ -29,6 +30,12 @@ cv::Mat DrawDepth(const float* depth, int width, int height, float depth_max);
 
 // A uint8 single-channel observation image (size x size) scaled up by factor, as BGR.
 cv::Mat DrawObservationImage(const uint8_t* data, int size, int factor);
+
+// Text in dark grey on a white halo, readable over any picture (captions of figures and frames).
+void DrawLabel(cv::Mat* image, const std::string& text, cv::Point at, double scale = 0.55);
+
+// image scaled to size x size with nearest-neighbour sampling, so small maps keep sharp pixels.
+cv::Mat FitSquare(const cv::Mat& image, int size);
 
 // Writes a PNG, creating parent folders; IoError naming the path if it cannot be written.
 void WritePng(const std::string& path, const cv::Mat& image);

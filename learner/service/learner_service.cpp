@@ -7,10 +7,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "common/config.h"
 #include "common/host.h"
+#include "common/json.h"
 #include "common/error.h"
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
@@ -24,6 +26,7 @@
 #include "learner/ppo/ppo_config.h"
 #include "learner/ppo/ppo_updater.h"
 #include "learner/ppo/rollout_chunk.h"
+#include "learner/replay/rollout_store.h"
 #include "proto/episode.pb.h"
 #include "proto/metrics.pb.h"
 #include "proto/status.pb.h"
@@ -73,7 +76,12 @@ std::string MetricsJson(const TrainingMetrics& m) {
      << ", \"mean_final_entropy\": " << e.mean_final_entropy() << ", \"mean_invalid_actions\": " << e.mean_invalid_actions()
      << ", \"actors_alive\": " << m.actors_alive() << ", \"dropped\": {\"unparsable\": " << d.unparsable()
      << ", \"wrong_run\": " << d.wrong_run() << ", \"bad_shape\": " << d.bad_shape() << ", \"non_finite\": " << d.non_finite()
-     << ", \"bad_value\": " << d.bad_value() << ", \"stale\": " << d.stale() << ", \"lost\": " << d.lost() << "}}";
+     << ", \"bad_value\": " << d.bad_value() << ", \"stale\": " << d.stale() << ", \"lost\": " << d.lost() << "}";
+  const RecordingStatus& r = m.recording();
+  os << ", \"recording\": {\"enabled\": " << (r.enabled() ? "true" : "false") << ", \"active\": "
+     << (r.active() ? "true" : "false") << ", \"chunks\": " << r.chunks() << ", \"episodes\": " << r.episodes()
+     << ", \"bytes\": " << r.bytes() << ", \"files_finished\": " << r.files_finished()
+     << ", \"error\": " << JsonQuote(r.error()) << "}}";
   return os.str();
 }
 
@@ -87,6 +95,7 @@ LearnerService::LearnerService(const LearnerOptions& options, Participant* parti
   nn::FromProto(opt_.config.network());
   RequireRange("--checkpoint-every", opt_.checkpoint_every, 1, 1000000);
   RequireRange("--keep-checkpoints", opt_.keep_checkpoints, 1, 1000);
+  ValidateStorage(opt_.config.storage());
 }
 
 int64_t LearnerService::Run() {
@@ -127,6 +136,12 @@ int64_t LearnerService::Run() {
   }
   io::TensorBoardWriter tb(opt_.run_dir + "/tb");
   if (opt_.resume) tb.AddSessionStart(updater.env_steps());
+  // Chunks replayed from a store are stored already, in the run they came from: not again.
+  std::optional<RolloutStore> recorder;
+  if (cfg.storage().record_rollouts() && !opt_.from_replay) {
+    recorder.emplace(RolloutStoreOptions{opt_.run_dir + "/rollouts",
+                                         static_cast<uint64_t>(cfg.storage().rotate_mb()) << 20, "learner", cfg});
+  }
   auto save = [&] {
     store.Save(updater, cfg, LearnerState{update, std::nullopt});
     nn::SaveWeightsFile(weights_path, nn::ToWeightsProto(net, updater.version()));
@@ -170,7 +185,10 @@ int64_t LearnerService::Run() {
   auto take_side_topics = [&] {
     eps.clear();
     episode_reader.TakeAvailable(&eps, 256);
-    for (const auto& e : eps) window.Add(e.message);
+    for (const auto& e : eps) {
+      window.Add(e.message);
+      if (recorder) recorder->AddEpisode(e.message);
+    }
     beats.clear();
     status_reader.TakeAvailable(&beats, 256);
     for (const auto& b : beats) {
@@ -195,7 +213,9 @@ int64_t LearnerService::Run() {
 
   while (updater.env_steps() < ppo.total_steps()) {
     chunks.clear();
-    const WaitResult w = chunk_reader.Take(&chunks, std::chrono::milliseconds(500), 64);
+    // No more than the batch still needs: chunks taken past its end would be lost (the rest wait
+    // in the reader's queue for the next batch).
+    const WaitResult w = chunk_reader.Take(&chunks, std::chrono::milliseconds(500), static_cast<size_t>(std::min<int64_t>(64, rows - filled)));
     if (w == WaitResult::kShutdown) break;
     for (auto& rc : chunks) {
       const RolloutChunk& c = rc.message;
@@ -214,14 +234,18 @@ int64_t LearnerService::Run() {
       auto& expected = next_chunk[{c.actor_id(), c.env_id()}];
       if (c.chunk_index() > expected) dropped.set_lost(dropped.lost() + (c.chunk_index() - expected));
       expected = c.chunk_index() + 1;
-      if (c.policy_version() > updater.version() ||
-          updater.version() - c.policy_version() > static_cast<uint64_t>(tc.max_policy_lag())) {
+      if (!opt_.from_replay && (c.policy_version() > updater.version() ||
+                                updater.version() - c.policy_version() > static_cast<uint64_t>(tc.max_policy_lag()))) {
         dropped.set_stale(dropped.stale() + 1);
         continue;
       }
-      const uint32_t lag = static_cast<uint32_t>(updater.version() - c.policy_version());
+      // Replayed chunks may come from versions this learner never had (another run's future).
+      const uint32_t lag = c.policy_version() > updater.version() ? 0 : static_cast<uint32_t>(updater.version() - c.policy_version());
       lag_sum += lag;
       lag_max = std::max(lag_max, lag);
+      // Recorded here, where it is accepted into the batch: the store holds exactly what the
+      // learner trains on (plus a partial batch at a stop).
+      if (recorder) recorder->AddChunk(c);
       CopyChunkToBatchRow(c, filled++, &batch);
       if (filled == rows) break;
     }
@@ -233,6 +257,7 @@ int64_t LearnerService::Run() {
     if (filled < rows) continue;
 
     // A full batch: one PPO update, then the new weights and the metrics.
+    spdlog::info("update {}: training on {} chunks", update + 1, rows);
     const UpdateStats s = updater.Update(batch);
     ++update;
     if (s.skipped) spdlog::warn("update {} skipped, weights kept: {}", update, s.skip_reason);
@@ -260,6 +285,11 @@ int64_t LearnerService::Run() {
     metrics.set_max_policy_lag(lag_max);
     dropped.set_unparsable(chunk_reader.counters().unparsable + chunk_reader.counters().empty);
     window.Fill(metrics.mutable_episodes());
+    if (recorder) {
+      *metrics.mutable_recording() = recorder->status();
+    } else {
+      metrics.mutable_recording()->set_enabled(false);
+    }
     uint32_t alive = 0;
     for (const auto& [id, seen] : actor_seen) alive += Seconds(seen, now) < tc.liveliness_lease_s();
     metrics.set_actors_alive(alive);
@@ -295,6 +325,12 @@ int64_t LearnerService::Run() {
   }
   heartbeat(STATE_CHECKPOINTING);
   save();
+  if (recorder) {
+    recorder->Finish();
+    const RecordingStatus& r = recorder->status();
+    spdlog::info("recorded {} chunks, {} episodes, {} bytes in {} files under {}{}", r.chunks(), r.episodes(), r.bytes(),
+                 r.files_finished(), r.dir(), r.active() ? "" : " (stopped early: " + r.error() + ")");
+  }
   heartbeat(STATE_STOPPING);
   weights_writer.WaitForAcks(std::chrono::seconds(2));
   metrics_writer.WaitForAcks(std::chrono::seconds(2));

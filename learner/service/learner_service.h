@@ -13,7 +13,14 @@
 //      state, counters, RNG, RunConfig; atomic, the last keep_checkpoints kept) to
 //      <run_dir>/checkpoints/ plus the bare weights to checkpoints/weights.pb (what qs-eval reads);
 //   4. publishes a LearnerStatus heartbeat every transport.heartbeat_period_s and counts
-//      actors alive from theirs.
+//      actors alive from theirs;
+//   5. records every accepted chunk (at the moment it enters the batch) and every episode
+//      summary to <run_dir>/rollouts/ (RolloutStore, learner/replay/rollout_store.h) unless
+//      storage.record_rollouts is off; a failed write (disk full, unwritable folder) stops the
+//      recording, not the training, and is reported in TrainingMetrics.recording.
+// With from_replay the chunks come from `qs-replay publish`: the lag filter is off (stored chunks
+// carry the versions of the run that made them), every other check stays, and nothing is
+// recorded (the chunks are stored already, in the run they came from).
 // While no chunks arrive it waits on a DDS waitset (no spinning). Run() returns after
 // ppo.total_steps env steps, or when shutdown is requested (SIGINT/SIGTERM in qs-learner),
 // after saving a checkpoint. With resume, it first restores the newest valid checkpoint of the
@@ -35,6 +42,7 @@ struct LearnerOptions {
   int checkpoint_every = 10;  // updates
   int keep_checkpoints = 5;
   bool resume = false;
+  bool from_replay = false;
 };
 
 class LearnerService {

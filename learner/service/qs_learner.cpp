@@ -22,6 +22,8 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--checkpoint-every", "N", "save a checkpoint every N updates", "10");
   cli.AddFlag("--keep-checkpoints", "N", "checkpoints kept (the newest)", "5");
   cli.AddSwitch("--resume", "continue the run from its newest checkpoint");
+  cli.AddSwitch("--from-replay",
+                "train on chunks from `qs-replay publish`: any policy version accepted, nothing recorded");
   cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
@@ -39,6 +41,7 @@ int Main(int argc, char** argv) {
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
   opt.keep_checkpoints = cli.GetInt("--keep-checkpoints");
   opt.resume = cli.GetSwitch("--resume");
+  opt.from_replay = cli.GetSwitch("--from-replay");
   if (opt.resume) {
     // The run's own saved config, unless the command line gives one: resuming continues the same run.
     const std::string saved = cli.Get("--runs-dir") + "/" + opt.config.run_id() + "/config.pbtxt";

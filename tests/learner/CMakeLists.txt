@@ -8,3 +8,4 @@ target_compile_definitions(test_learner PRIVATE QS_SOURCE_DIR="${PROJECT_SOURCE_
 add_executable(qs_export_reference_weights ${PROJECT_SOURCE_DIR}/tests/reference/export_reference_weights.cpp)
 target_include_directories(qs_export_reference_weights PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs_export_reference_weights PRIVATE qs_common)
+add_subdirectory(replay)

@@ -1,0 +1,81 @@
+// RolloutStore: records RolloutChunks and EpisodeSummaries to a folder of rollout files
+// (docs/storage.md "Rollout files").
+//
+//   RolloutStore store({dir, 256 << 20, "learner", run_config});
+//   store.AddChunk(chunk);      // after the chunk was accepted
+//   store.AddEpisode(summary);
+//   store.Finish();             // on clean stop: the current file gets its final name
+//
+// Files are record files (common/io/record_file.h) whose records are RolloutRecords
+// (proto/rollout_record.proto): the RunConfig first, then chunks and episodes in the order they
+// were added. A file is written as <name>.qsr.tmp and renamed to <name>.qsr when it reaches
+// rotate_bytes or on Finish(), so a file under its final name is complete; every record is handed
+// to the kernel as soon as it is added, so a crash of the process loses nothing already added
+// (an unfinished .tmp reads back up to its last whole record). Names are
+// <writer>-<UTC time>-<pid>-<sequence>.qsr, unique per process and created exclusively, so a
+// resumed learner or a second recorder never overwrites a file.
+//
+// Recording never stops its caller: the first write that fails (disk full, folder missing or
+// unwritable) is logged once, kept in status().error, and recording stops for good (the file
+// being written stays under its .tmp name, since its last record may be torn). Not thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "proto/config.pb.h"
+#include "proto/episode.pb.h"
+#include "proto/metrics.pb.h"
+#include "proto/rollout.pb.h"
+
+namespace qs {
+
+namespace io {
+class RecordWriter;
+}
+
+constexpr const char* kRolloutFileSuffix = ".qsr";
+
+// ConfigError naming the field: storage.rotate_mb in 1 .. 65536.
+void ValidateStorage(const StorageConfig& storage);
+
+struct RolloutStoreOptions {
+  std::string dir;                  // created on the first record
+  uint64_t rotate_bytes = 256ull << 20;
+  std::string writer = "learner";   // first part of every file name
+  RunConfig run;                    // the first record of every file
+};
+
+class RolloutStore {
+ public:
+  explicit RolloutStore(RolloutStoreOptions options);
+  ~RolloutStore();  // leaves an unfinished file as .tmp, as a crash would (call Finish() first)
+  RolloutStore(const RolloutStore&) = delete;
+  RolloutStore& operator=(const RolloutStore&) = delete;
+
+  // No-ops once recording has stopped.
+  void AddChunk(const RolloutChunk& chunk);
+  void AddEpisode(const EpisodeSummary& episode);
+  // Finishes the current file (if any); the next record begins a new one.
+  void Finish();
+
+  bool active() const { return status_.active(); }
+  // enabled, active, counts, error and dir, as TrainingMetrics.recording reports them.
+  const RecordingStatus& status() const { return status_; }
+
+ private:
+  // kind: RolloutRecord field number; bytes: the message serialised.
+  void Add(int kind, const google::protobuf::Message& message);
+  void Open();
+  void Fail(const std::string& error);
+
+  RolloutStoreOptions opt_;
+  RecordingStatus status_;
+  std::unique_ptr<io::RecordWriter> file_;
+  uint64_t bytes_done_ = 0;  // in finished (or abandoned) files
+  int sequence_ = 0;
+  std::string buffer_;       // one record's data, reused
+};
+
+}  // namespace qs
