@@ -12,6 +12,7 @@
 #include "actor/world/scenario.h"
 #include "common/config.h"
 #include "common/host.h"
+#include "common/io/crc32c.h"
 #include "common/nn/network_config.h"
 #include "common/nn/weights_io.h"
 #include "common/transport/reader.h"
@@ -128,6 +129,7 @@ void ActorService::Run() {
   RolloutChunk chunk;
   auto last_beat = Clock::now();
   int64_t steps_at_beat = 0;
+  uint64_t logged_version = UINT64_MAX;  // weights last named in the debug log
 
   // 3. Act and publish until shutdown.
   while (!participant_->shutdown_requested()) {
@@ -143,6 +145,13 @@ void ActorService::Run() {
     }
     TakeNewestWeights(weights_reader, &net, &version, &have_weights);
     const uint64_t acting_version = version;
+    if (acting_version != logged_version) {
+      // Debug only: the weights acting, by content, so that a test can tell which learner's
+      // weights an actor uses (tests/integration/run_isolation_test.cpp).
+      spdlog::debug("{} acting with weights v{} (crc32c {:08x})", source, acting_version,
+                    crc32c::Value(net.params(), static_cast<size_t>(net.num_params()) * sizeof(float)));
+      logged_version = acting_version;
+    }
     finished.clear();
     collector.Collect(&batch, &finished);
     env_steps += opt_.envs * L;

@@ -37,6 +37,31 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
+// Whose chunks filled a batch, at which policy versions: one debug line per update, so that an
+// operator (and the namespace test, tests/integration/netns_test.cpp) can see each actor's
+// chunks being trained on, e.g. an actor that came back after its link was cut.
+struct BatchSources {
+  struct Actor {
+    uint64_t chunks = 0, min_version = UINT64_MAX, max_version = 0;
+  };
+  std::map<uint32_t, Actor> by_actor;
+  void Add(uint32_t actor, uint64_t version) {
+    Actor& a = by_actor[actor];
+    ++a.chunks;
+    a.min_version = std::min(a.min_version, version);
+    a.max_version = std::max(a.max_version, version);
+  }
+  // "actor 0: 3 chunks v4..v5; actor 1: 1 chunks v5..v5"
+  std::string Describe() const {
+    std::string out;
+    for (const auto& [id, a] : by_actor) {
+      out += (out.empty() ? "" : "; ") + std::string("actor ") + std::to_string(id) + ": " + std::to_string(a.chunks) +
+             " chunks v" + std::to_string(a.min_version) + "..v" + std::to_string(a.max_version);
+    }
+    return out;
+  }
+};
+
 // Episodes that ended since the last metrics message.
 struct EpisodeWindow {
   uint32_t n = 0;
@@ -170,6 +195,7 @@ int64_t LearnerService::Run() {
   std::map<std::pair<uint32_t, uint32_t>, uint64_t> next_chunk;  // (actor, env) -> expected index
   std::map<uint32_t, Clock::time_point> actor_seen;
   int64_t filled = 0;
+  BatchSources batch_sources;
   double lag_sum = 0;
   uint32_t lag_max = 0;
   auto last_beat = Clock::now() - std::chrono::hours(1);
@@ -247,6 +273,7 @@ int64_t LearnerService::Run() {
       // learner trains on (plus a partial batch at a stop).
       if (recorder) recorder->AddChunk(c);
       CopyChunkToBatchRow(c, filled++, &batch);
+      batch_sources.Add(c.actor_id(), c.policy_version());
       if (filled == rows) break;
     }
     take_side_topics();
@@ -260,6 +287,8 @@ int64_t LearnerService::Run() {
     spdlog::info("update {}: training on {} chunks", update + 1, rows);
     const UpdateStats s = updater.Update(batch);
     ++update;
+    spdlog::debug("update {} batch by actor: {}", update, batch_sources.Describe());
+    batch_sources = BatchSources{};
     if (s.skipped) spdlog::warn("update {} skipped, weights kept: {}", update, s.skip_reason);
     weights_writer.Write(nn::ToWeightsProto(net, updater.version()));
     take_side_topics();
