@@ -1,0 +1,271 @@
+// The rollout store with real processes: a learner and an actor record a run (and qs-replay
+// record records it beside them); qs-replay stats counts exactly the chunks the learner trained
+// on; a second learner with --from-replay trains from `qs-replay publish`; qs-replay render
+// writes a playable video; a learner whose rollout disk fills keeps training.
+#include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/mount.h>
+#include <unistd.h>
+
+#include <opencv2/videoio.hpp>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "learner/replay/replay_stats.h"
+#include "learner/replay/rollout_files.h"
+#include "tests/integration/process.h"
+
+namespace qs {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+// Per-process DDS domains, offsets 10.. from train_over_dds_test's base, kept within 0 .. 230.
+uint32_t ReplayDomain(uint32_t offset) { return 20 + static_cast<uint32_t>((getpid() % 200 + offset) % 211); }
+
+std::string TinyConfig(const std::string& run, uint32_t domain, int total_steps, const std::string& extra = "") {
+  return "run_id: \"" + run + "\"\n"
+         "scenario { preset: \"multi-room\" }\n"
+         "env { max_steps: 20 }\n"
+         "network { conv1_channels: 4 conv2_channels: 4 conv3_channels: 4 encoder_features: 16 "
+         "action_features: 8 lstm_hidden: 16 head_hidden: 8 }\n"
+         "ppo { n_envs: 2 n_steps: 32 seq_len: 16 minibatch_size: 32 total_steps: " + std::to_string(total_steps) + " }\n"
+         "transport { domain_id: " + std::to_string(domain) + " heartbeat_period_s: 0.2 }\n"
+         "storage { rotate_mb: 1 }\n" + extra;
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> Lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// Runs a command line, returns its exit status and output.
+int Shell(const std::string& cmd, std::string* out) {
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return -1;
+  char buf[4096];
+  out->clear();
+  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out->append(buf, n);
+  const int st = pclose(p);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+bool ExitedOk(int status) { return status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+
+bool WaitForText(const fs::path& log, const std::string& text, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (ReadText(log).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
+  const fs::path dir = fs::temp_directory_path() / ("qs_it_replay_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const uint32_t domain = ReplayDomain(10);
+  const std::string run = "it-replay", run2 = "it-replay-2", D = std::to_string(domain);
+  testing::KillOnExit cleanup{{"--domain " + D + " ", dir.string()}};
+  { std::ofstream(dir / "tiny.pbtxt") << TinyConfig(run, domain, 128); }  // 2 updates of 64 steps
+  const fs::path runs = dir / "runs";
+
+  // 1. Record: the learner's own store, and a standalone recorder beside it.
+  const pid_t learner = testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
+                                        runs.string(), "--checkpoint-every", "1"},
+                                       (dir / "learner.log").string());
+  const pid_t recorder = testing::Spawn({QS_REPLAY_BIN, "record", "--run", run, "--runs-dir", runs.string(), "--domain", D},
+                                        (dir / "recorder.log").string());
+  ASSERT_TRUE(WaitForText(dir / "recorder.log", "recording run", 30s)) << ReadText(dir / "recorder.log");
+  const pid_t actor = testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain", D}, (dir / "actor.log").string());
+  const int learner_status = testing::WaitExit(learner, 120s);
+  ASSERT_TRUE(ExitedOk(learner_status)) << ReadText(dir / "learner.log");
+  std::this_thread::sleep_for(300ms);
+  kill(recorder, SIGTERM);
+  const int recorder_status = testing::WaitExit(recorder, 20s);
+  testing::Stop(actor);
+  ASSERT_TRUE(ExitedOk(recorder_status)) << ReadText(dir / "recorder.log");
+
+  // 2. The learner's store holds exactly the chunks it trained on: env_steps / seq_len of them,
+  // each key once, in finished files (rotated at 1 MiB: a 16-step chunk is about 340 kB).
+  const auto metrics = Lines(runs / run / "metrics.jsonl");
+  ASSERT_EQ(metrics.size(), 2u);
+  EXPECT_NE(metrics.back().find("\"env_steps\": 128,"), std::string::npos) << metrics.back();
+  EXPECT_NE(metrics.back().find("\"active\": true"), std::string::npos) << metrics.back();
+  const RolloutStats st = ComputeRolloutStats(ListRolloutFiles({(runs / run / "rollouts").string()}));
+  EXPECT_EQ(st.chunks, 128u / 16);
+  EXPECT_EQ(st.steps, 128u);
+  EXPECT_EQ(st.duplicate_chunks, 0u);
+  EXPECT_EQ(st.actors, (std::set<uint32_t>{0}));
+  // max_policy_lag 1: the first batch is v0, the second v0 or v1 (whatever the actor had queued).
+  ASSERT_FALSE(st.policy_versions.empty());
+  EXPECT_EQ(*st.policy_versions.begin(), 0u);
+  EXPECT_LE(*st.policy_versions.rbegin(), 1u);
+  EXPECT_GE(st.files.size(), 3u) << "8 chunks of ~340 kB rotate at 1 MiB";
+  uint64_t problems = 0;
+  for (const auto& f : st.files) {
+    EXPECT_FALSE(f.unfinished) << f.path;
+    problems += f.problems.size();
+  }
+  EXPECT_EQ(problems, 0u);
+  EXPECT_GE(st.episodes, 1u) << "20-step episodes ended";
+  std::string out;
+  ASSERT_EQ(Shell(std::string(QS_REPLAY_BIN) + " stats --json " + (runs / run / "rollouts").string(), &out), 0) << out;
+  EXPECT_NE(out.find("\"chunks\": 8, \"steps\": 128, \"duplicate_chunks\": 0"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"unfinished_files\": []"), std::string::npos) << out;
+
+  // The recorder finished its file on SIGTERM and recorded the run's chunks too.
+  EXPECT_NE(ReadText(dir / "recorder.log").find("recorded "), std::string::npos) << ReadText(dir / "recorder.log");
+  const RolloutStats rec = ComputeRolloutStats(ListRolloutFiles({(runs / run / "recorded").string()}));
+  EXPECT_GE(rec.chunks, 1u);
+  EXPECT_EQ(rec.duplicate_chunks, 0u);
+  for (const auto& f : rec.files) {
+    EXPECT_FALSE(f.unfinished) << f.path;
+    EXPECT_TRUE(f.problems.empty()) << f.path;
+  }
+
+  // 3. A new learner, new run id, trains one update from the stored chunks.
+  const pid_t learner2 = testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
+                                         runs.string(), "--run", run2, "--from-replay", "--steps", "64"},
+                                        (dir / "learner2.log").string());
+  const pid_t publish = testing::Spawn({QS_REPLAY_BIN, "publish", (runs / run / "rollouts").string(), "--run", run2,
+                                        "--domain", D, "--wait", "60"},
+                                       (dir / "publish.log").string());
+  const int learner2_status = testing::WaitExit(learner2, 90s);
+  const int publish_status = testing::WaitExit(publish, 30s);
+  ASSERT_TRUE(ExitedOk(learner2_status)) << ReadText(dir / "learner2.log");
+  ASSERT_TRUE(ExitedOk(publish_status)) << ReadText(dir / "publish.log");
+  EXPECT_NE(ReadText(dir / "publish.log").find("published "), std::string::npos) << ReadText(dir / "publish.log");
+  const auto metrics2 = Lines(runs / run2 / "metrics.jsonl");
+  ASSERT_EQ(metrics2.size(), 1u);
+  EXPECT_NE(metrics2[0].find("\"update\": 1,"), std::string::npos) << metrics2[0];
+  EXPECT_NE(metrics2[0].find("\"env_steps\": 64,"), std::string::npos) << metrics2[0];
+  EXPECT_NE(metrics2[0].find("\"wrong_run\": 0,"), std::string::npos) << metrics2[0];
+  EXPECT_NE(metrics2[0].find("\"stale\": 0,"), std::string::npos) << metrics2[0];
+  EXPECT_NE(metrics2[0].find("\"enabled\": false"), std::string::npos) << metrics2[0];
+  EXPECT_FALSE(fs::exists(runs / run2 / "rollouts")) << "replayed chunks are not recorded again";
+
+  // 4. An episode as a video: one frame per stored step, readable by OpenCV.
+  const StoredEpisode* ep = nullptr;
+  for (const auto& e : st.episode_list)
+    if (e.has_summary && e.stored_steps > 0 && (!ep || e.stored_steps > ep->stored_steps)) ep = &e;
+  ASSERT_NE(ep, nullptr);
+  const std::string id = std::to_string(ep->actor) + "/" + std::to_string(ep->env) + "/" + std::to_string(ep->episode);
+  const fs::path mp4 = dir / "video" / "episode.mp4";
+  ASSERT_EQ(Shell(std::string(QS_REPLAY_BIN) + " render " + (runs / run / "rollouts").string() + " --episode " + id +
+                      " --out " + mp4.string(),
+                  &out),
+            0)
+      << out;
+  cv::VideoCapture video(mp4.string());
+  ASSERT_TRUE(video.isOpened()) << mp4;
+  int frames = 0;
+  cv::Mat frame;
+  while (video.read(frame)) {
+    EXPECT_EQ(frame.cols, 4 * 336);
+    EXPECT_EQ(frame.rows, 336 + 32);
+    ++frames;
+  }
+  EXPECT_EQ(frames, static_cast<int>(ep->stored_steps)) << out;
+  // An episode that is not there is a one-line error.
+  ASSERT_EQ(Shell(std::string(QS_REPLAY_BIN) + " render " + (runs / run / "rollouts").string() +
+                      " --episode 7/7/7 --out " + (dir / "none.mp4").string(),
+                  &out),
+            1);
+  EXPECT_NE(out.find("qs-replay: episode 7/7/7: no stored step"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
+// Starts argv with its rollouts folder on a tmpfs of tmpfs_size, in a private mount namespace
+// (so the mount is the child's alone). Returns the pid, or -1 if the namespace cannot be made.
+pid_t SpawnWithSmallDisk(const std::vector<std::string>& argv, const std::string& log, const std::string& mount_at,
+                         const std::string& tmpfs_size, std::string* why) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const std::string opts = "size=" + tmpfs_size;
+  int report[2];
+  if (pipe2(report, O_CLOEXEC) != 0) return -1;
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {  // only system calls from here to exec
+    close(report[0]);
+    auto fail = [&](const char* what) {
+      const int e = errno;
+      (void)!write(report[1], what, std::strlen(what));
+      (void)!write(report[1], ": ", 2);
+      (void)!write(report[1], std::strerror(e), std::strlen(std::strerror(e)));
+      _exit(77);
+    };
+    if (unshare(CLONE_NEWNS) != 0) fail("unshare(CLONE_NEWNS)");
+    if (mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) fail("mount --make-rprivate /");
+    if (mount("qs-test", mount_at.c_str(), "tmpfs", 0, opts.c_str()) != 0) fail("mount tmpfs");
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd < 0) fail("open log");
+    dup2(fd, 1);
+    dup2(fd, 2);
+    execv(args[0], args.data());
+    fail("execv");
+  }
+  close(report[1]);
+  char buf[256];
+  const ssize_t n = read(report[0], buf, sizeof buf);  // EOF at exec (close-on-exec): it started
+  close(report[0]);
+  if (n > 0) {
+    *why = std::string(buf, static_cast<size_t>(n));
+    testing::WaitExit(pid, 5s);
+    return -1;
+  }
+  return pid;
+}
+
+TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
+  const fs::path dir = fs::temp_directory_path() / ("qs_it_full_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const uint32_t domain = ReplayDomain(11);
+  const std::string run = "it-disk-full", D = std::to_string(domain);
+  testing::KillOnExit cleanup{{"--domain " + D + " ", dir.string()}};
+  const fs::path rollouts = dir / "runs" / run / "rollouts";
+  fs::create_directories(rollouts);
+  { std::ofstream(dir / "tiny.pbtxt") << TinyConfig(run, domain, 128); }
+  std::string why;
+  // 600 kB: the first chunk fits, the second does not.
+  const pid_t learner = SpawnWithSmallDisk({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
+                                            (dir / "runs").string()},
+                                           (dir / "learner.log").string(), rollouts.string(), "600k", &why);
+  if (learner < 0) GTEST_SKIP() << "needs a private tmpfs (root or user namespaces): " << why;
+  const pid_t actor = testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain", D}, (dir / "actor.log").string());
+  const int status = testing::WaitExit(learner, 120s);
+  testing::Stop(actor);
+  const std::string log = ReadText(dir / "learner.log");
+  ASSERT_TRUE(ExitedOk(status)) << log;
+  // Both updates happened; the metrics say recording stopped, and why.
+  const auto metrics = Lines(dir / "runs" / run / "metrics.jsonl");
+  ASSERT_EQ(metrics.size(), 2u) << log;
+  for (const auto& m : metrics) {
+    EXPECT_NE(m.find("\"enabled\": true, \"active\": false"), std::string::npos) << m;
+    EXPECT_NE(m.find("No space left on device"), std::string::npos) << m;
+    EXPECT_NE(m.find("\"chunks\": 1,"), std::string::npos) << m;  // the first fits, the second does not
+  }
+  EXPECT_NE(metrics.back().find("\"env_steps\": 128,"), std::string::npos);
+  size_t logged = 0;
+  for (size_t at = 0; (at = log.find("rollout recording stopped", at)) != std::string::npos; ++at) ++logged;
+  EXPECT_EQ(logged, 1u) << log;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace qs
