@@ -1,9 +1,16 @@
 # One gtest binary per folder under test; gtest_discover_tests gives one CTest entry per test.
+# qs_add_test(name sources... [PROPERTIES LABELS x TIMEOUT s ...]): the properties go to every
+# CTest entry of the binary (ctest -L x, and a timeout that fits multi-process tests).
 function(qs_add_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 qs "" "" "PROPERTIES")
+  add_executable(${name} ${qs_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  set(properties)
+  if(qs_PROPERTIES)
+    set(properties PROPERTIES ${qs_PROPERTIES})
+  endif()
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 ${properties})
 endfunction()
 
 add_subdirectory(common)
