@@ -49,7 +49,7 @@ TEST(LearnerCrashTest, KilledMidUpdateItResumesFromAnIntactCheckpointAndNoChunkI
   fs::create_directories(dir);
   const uint32_t domain = CrashDomain();
   const std::string run = "it-crash", D = std::to_string(domain);
-  testing::KillOnExit cleanup{{"--domain " + D + " ", dir.string()}};
+  testing::KillChildrenOnExit children;
   // 8 epochs stretch the update to a few hundred ms on two loaded cores: a window to kill in.
   { std::ofstream(dir / "tiny.pbtxt")
         << "run_id: \"" << run << "\"\n"
@@ -61,8 +61,8 @@ TEST(LearnerCrashTest, KilledMidUpdateItResumesFromAnIntactCheckpointAndNoChunkI
   const fs::path runs = dir / "runs", log1 = dir / "learner.log";
   const std::vector<std::string> args = {QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
                                          runs.string(), "--checkpoint-every", "1"};
-  const pid_t learner = testing::Spawn(args, log1.string());
-  const pid_t actor = testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain", D}, (dir / "actor.log").string());
+  const pid_t learner = children.Add(testing::Spawn(args, log1.string()));
+  const pid_t actor = children.Add(testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain=" + D}, (dir / "actor.log").string()));
 
   // Kill it as soon as update 3 begins (the learner logs "update 3: training on ..." right before
   // PpoUpdater::Update): checkpoints 1 and 2 exist, update 3 is half done.
@@ -106,7 +106,7 @@ TEST(LearnerCrashTest, KilledMidUpdateItResumesFromAnIntactCheckpointAndNoChunkI
   std::vector<std::string> resume = args;
   for (const char* a : {"--resume", "--steps"}) resume.push_back(a);
   resume.push_back(std::to_string(64 * k));
-  const pid_t learner2 = testing::Spawn(resume, (dir / "learner2.log").string());
+  const pid_t learner2 = children.Add(testing::Spawn(resume, (dir / "learner2.log").string()));
   const int status2 = testing::WaitExit(learner2, 90s);
   testing::Stop(actor);
   const std::string log2 = ReadText(dir / "learner2.log");

@@ -77,4 +77,25 @@ struct KillOnExit {
   }
 };
 
+// SIGKILLs and reaps, when it goes out of scope, the children added to it that are still running.
+// Cleanup by pid touches this test's own processes only: a command-line needle such as
+// "--domain 42 " also matches another test's processes that happen to share the domain (pids
+// modulo 200 give few domains), and killing those made concurrent tests fail. A child not yet
+// reaped keeps its pid, so the pid cannot belong to anyone else.
+struct KillChildrenOnExit {
+  std::vector<pid_t> pids;
+  pid_t Add(pid_t pid) {
+    pids.push_back(pid);
+    return pid;
+  }
+  ~KillChildrenOnExit() {
+    for (pid_t p : pids) {
+      int status = 0;
+      if (waitpid(p, &status, WNOHANG) != 0) continue;  // exited (now reaped) or reaped before
+      kill(p, SIGKILL);
+      waitpid(p, &status, 0);
+    }
+  }
+};
+
 }  // namespace qs::testing

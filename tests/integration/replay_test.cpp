@@ -79,18 +79,18 @@ TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
   fs::create_directories(dir);
   const uint32_t domain = ReplayDomain(10);
   const std::string run = "it-replay", run2 = "it-replay-2", D = std::to_string(domain);
-  testing::KillOnExit cleanup{{"--domain " + D + " ", dir.string()}};
+  testing::KillChildrenOnExit children;
   { std::ofstream(dir / "tiny.pbtxt") << TinyConfig(run, domain, 128); }  // 2 updates of 64 steps
   const fs::path runs = dir / "runs";
 
   // 1. Record: the learner's own store, and a standalone recorder beside it.
-  const pid_t learner = testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
+  const pid_t learner = children.Add(testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
                                         runs.string(), "--checkpoint-every", "1"},
-                                       (dir / "learner.log").string());
-  const pid_t recorder = testing::Spawn({QS_REPLAY_BIN, "record", "--run", run, "--runs-dir", runs.string(), "--domain", D},
-                                        (dir / "recorder.log").string());
+                                       (dir / "learner.log").string()));
+  const pid_t recorder = children.Add(testing::Spawn({QS_REPLAY_BIN, "record", "--run", run, "--runs-dir", runs.string(), "--domain=" + D},
+                                        (dir / "recorder.log").string()));
   ASSERT_TRUE(WaitForText(dir / "recorder.log", "recording run", 30s)) << ReadText(dir / "recorder.log");
-  const pid_t actor = testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain", D}, (dir / "actor.log").string());
+  const pid_t actor = children.Add(testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain=" + D}, (dir / "actor.log").string()));
   const int learner_status = testing::WaitExit(learner, 120s);
   ASSERT_TRUE(ExitedOk(learner_status)) << ReadText(dir / "learner.log");
   std::this_thread::sleep_for(300ms);
@@ -100,28 +100,44 @@ TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
   ASSERT_TRUE(ExitedOk(recorder_status)) << ReadText(dir / "recorder.log");
 
   // 2. The learner's store holds exactly the chunks it trained on: env_steps / seq_len of them,
-  // each key once, in finished files (rotated at 1 MiB: a 16-step chunk is about 340 kB).
+  // each key once, in finished files.
   const auto metrics = Lines(runs / run / "metrics.jsonl");
   ASSERT_EQ(metrics.size(), 2u);
-  EXPECT_NE(metrics.back().find("\"env_steps\": 128,"), std::string::npos) << metrics.back();
-  EXPECT_NE(metrics.back().find("\"active\": true"), std::string::npos) << metrics.back();
+  const std::string& last = metrics.back();
+  const size_t at = last.find("\"env_steps\": ");
+  ASSERT_NE(at, std::string::npos) << last;
+  const uint64_t env_steps = std::stoull(last.substr(at + 13));
+  EXPECT_EQ(env_steps, 128u);
+  EXPECT_NE(last.find("\"active\": true"), std::string::npos) << last;
   const RolloutStats st = ComputeRolloutStats(ListRolloutFiles({(runs / run / "rollouts").string()}));
-  EXPECT_EQ(st.chunks, 128u / 16);
-  EXPECT_EQ(st.steps, 128u);
+  EXPECT_EQ(st.steps, env_steps);
+  EXPECT_EQ(st.chunks, env_steps / 16);
   EXPECT_EQ(st.duplicate_chunks, 0u);
   EXPECT_EQ(st.actors, (std::set<uint32_t>{0}));
   // max_policy_lag 1: the first batch is v0, the second v0 or v1 (whatever the actor had queued).
   ASSERT_FALSE(st.policy_versions.empty());
   EXPECT_EQ(*st.policy_versions.begin(), 0u);
   EXPECT_LE(*st.policy_versions.rbegin(), 1u);
-  EXPECT_GE(st.files.size(), 3u) << "8 chunks of ~340 kB rotate at 1 MiB";
+  // A 16-step chunk is about 340 kB: the 4th chunk of a file takes it past 1 MiB and finishes
+  // it, so 8 chunks fill 2 files (and episodes arriving after the last chunk begin a third).
+  EXPECT_GE(st.files.size(), 2u);
+  EXPECT_EQ(st.files[0].chunks, 4u);
   uint64_t problems = 0;
   for (const auto& f : st.files) {
     EXPECT_FALSE(f.unfinished) << f.path;
     problems += f.problems.size();
   }
   EXPECT_EQ(problems, 0u);
-  EXPECT_GE(st.episodes, 1u) << "20-step episodes ended";
+  // Each summary names its episode as the chunks do: complete 20-step episodes have all their
+  // steps stored under the summary's (actor, env, episode id).
+  EXPECT_GE(st.episodes, 2u) << "20-step episodes ended";
+  int complete = 0;
+  for (const auto& e : st.episode_list) {
+    if (!e.has_summary) continue;
+    EXPECT_LE(e.stored_steps, static_cast<uint64_t>(e.steps)) << e.actor << "/" << e.env << "/" << e.episode;
+    complete += e.stored_steps == static_cast<uint64_t>(e.steps);
+  }
+  EXPECT_GE(complete, 2);
   std::string out;
   ASSERT_EQ(Shell(std::string(QS_REPLAY_BIN) + " stats --json " + (runs / run / "rollouts").string(), &out), 0) << out;
   EXPECT_NE(out.find("\"chunks\": 8, \"steps\": 128, \"duplicate_chunks\": 0"), std::string::npos) << out;
@@ -138,12 +154,12 @@ TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
   }
 
   // 3. A new learner, new run id, trains one update from the stored chunks.
-  const pid_t learner2 = testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
+  const pid_t learner2 = children.Add(testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
                                          runs.string(), "--run", run2, "--from-replay", "--steps", "64"},
-                                        (dir / "learner2.log").string());
-  const pid_t publish = testing::Spawn({QS_REPLAY_BIN, "publish", (runs / run / "rollouts").string(), "--run", run2,
-                                        "--domain", D, "--wait", "60"},
-                                       (dir / "publish.log").string());
+                                        (dir / "learner2.log").string()));
+  const pid_t publish = children.Add(testing::Spawn({QS_REPLAY_BIN, "publish", (runs / run / "rollouts").string(), "--run", run2,
+                                        "--domain=" + D, "--wait", "60"},
+                                       (dir / "publish.log").string()));
   const int learner2_status = testing::WaitExit(learner2, 90s);
   const int publish_status = testing::WaitExit(publish, 30s);
   ASSERT_TRUE(ExitedOk(learner2_status)) << ReadText(dir / "learner2.log");
@@ -237,7 +253,7 @@ TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
   fs::remove_all(dir);
   const uint32_t domain = ReplayDomain(11);
   const std::string run = "it-disk-full", D = std::to_string(domain);
-  testing::KillOnExit cleanup{{"--domain " + D + " ", dir.string()}};
+  testing::KillChildrenOnExit children;
   const fs::path rollouts = dir / "runs" / run / "rollouts";
   fs::create_directories(rollouts);
   { std::ofstream(dir / "tiny.pbtxt") << TinyConfig(run, domain, 128); }
@@ -247,7 +263,8 @@ TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
                                             (dir / "runs").string()},
                                            (dir / "learner.log").string(), rollouts.string(), "600k", &why);
   if (learner < 0) GTEST_SKIP() << "needs a private tmpfs (root or user namespaces): " << why;
-  const pid_t actor = testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain", D}, (dir / "actor.log").string());
+  children.Add(learner);
+  const pid_t actor = children.Add(testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain=" + D}, (dir / "actor.log").string()));
   const int status = testing::WaitExit(learner, 120s);
   testing::Stop(actor);
   const std::string log = ReadText(dir / "learner.log");
