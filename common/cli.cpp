@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <exception>
 #include <sstream>
+#include <string_view>
 
 #include "common/config.h"
 #include "common/error.h"
@@ -63,6 +64,10 @@ void CommandLine::Parse(int argc, char** argv) {
     }
     if (!inline_value) {
       if (i + 1 >= argc) throw ConfigError(arg + ": missing value " + flag.metavar);
+      // "--config --runs-dir x" is a forgotten value, not a file named "--runs-dir".
+      if (std::string_view(argv[i + 1]).rfind("--", 0) == 0)
+        throw ConfigError(arg + ": missing value " + flag.metavar + " (next is " + argv[i + 1] + "; write " + arg +
+                          "=VALUE for a value that starts with --)");
       value = argv[++i];
     }
     auto& v = values_[arg];

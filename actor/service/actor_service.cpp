@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "actor/env/batched_env.h"
+#include "actor/service/actor_input.h"
 #include "actor/service/rollout_collector.h"
 #include "actor/world/scenario.h"
 #include "common/config.h"
@@ -28,26 +29,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-
-// Takes every available weights message and loads the newest one that fits the network.
-// Returns true if the net changed.
-bool TakeNewestWeights(Reader<PolicyWeights>& reader, nn::PolicyNet* net, uint64_t* version, bool* have) {
-  std::vector<Received<PolicyWeights>> got;
-  reader.TakeAvailable(&got, 64);
-  bool changed = false;
-  for (auto it = got.rbegin(); it != got.rend(); ++it) {
-    if (*have && it->message.version() <= *version) break;
-    try {
-      *version = nn::LoadWeightsProto(it->message, net);
-      *have = true;
-      changed = true;
-      break;
-    } catch (const std::exception& e) {
-      spdlog::warn("ignoring weights version {} from {}: {}", it->message.version(), it->source, e.what());
-    }
-  }
-  return changed;
-}
 
 }  // namespace
 
@@ -80,6 +61,7 @@ void ActorService::Run() {
   uint64_t version = 0;
   int64_t env_steps = 0;
   uint64_t episodes_done = 0;
+  ActorInput input(opt_.run_id);
   auto beat = [&](ProcessState state) {
     st->set_state(state);
     st->set_uptime_s(Seconds(start, Clock::now()));
@@ -87,20 +69,19 @@ void ActorService::Run() {
     st->set_env_steps(env_steps);
     st->set_chunks_sent(chunks_sent_);
     st->set_episodes_done(episodes_done);
+    input.Fill(run_reader, weights_reader, st);
     status.Write(hb);
   };
 
   // 1. The run's configuration and the first weights, waiting quietly for a learner.
   spdlog::info("{} waiting for the learner of run '{}'", source, opt_.run_id);
-  RunConfig cfg;
-  {
-    std::vector<Received<RunConfig>> got;
-    while (got.empty()) {
-      beat(STATE_WAITING);
-      if (run_reader.Take(&got, std::chrono::seconds(1)) == WaitResult::kShutdown) return;
-    }
-    cfg = got.back().message;
+  std::optional<RunConfig> joined;  // the first config from the learner that passes ActorInput's checks
+  while (!joined) {
+    beat(STATE_WAITING);
+    if (run_reader.endpoint().Wait(std::chrono::seconds(1)) == WaitResult::kShutdown) return;
+    joined = input.TakeRunConfig(run_reader);
   }
+  const RunConfig cfg = *joined;
   const ScenarioConfig scenario = ResolveScenario(cfg.scenario());
   const nn::PolicyNetConfig net_cfg = nn::FromProto(cfg.network());
   nn::PolicyNet net(net_cfg);
@@ -108,8 +89,8 @@ void ActorService::Run() {
   while (!have_weights) {
     beat(STATE_WAITING);
     if (participant_->shutdown_requested()) return;
-    if (!TakeNewestWeights(weights_reader, &net, &version, &have_weights)) {
-      // Wait for the next sample without taking it (TakeNewestWeights takes).
+    if (!input.TakeWeights(weights_reader, &net, &version, &have_weights)) {
+      // Wait for the next sample without taking it (TakeWeights takes).
       if (weights_reader.endpoint().Wait(std::chrono::seconds(1)) == WaitResult::kShutdown) return;
     }
   }
@@ -143,7 +124,8 @@ void ActorService::Run() {
       }
       spdlog::info("{}: a learner is back", source);
     }
-    TakeNewestWeights(weights_reader, &net, &version, &have_weights);
+    input.TakeWeights(weights_reader, &net, &version, &have_weights);
+    input.DrainRunConfigs(run_reader, cfg);
     const uint64_t acting_version = version;
     if (acting_version != logged_version) {
       // Debug only: the weights acting, by content, so that a test can tell which learner's

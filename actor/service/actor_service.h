@@ -10,8 +10,9 @@
 //      keep-all: when the learner's queue is full the write blocks — back-pressure, never loss),
 //      the EpisodeSummary of every finished episode on qs/episode, and an ActorStatus heartbeat
 //      on qs/status every transport.heartbeat_period_s;
-//   4. between chunks takes the newest weights that arrived; weights for another layout are
-//      logged and ignored.
+//   4. between chunks takes the newest weights that arrived. Run configs and weights that are
+//      not the learner's, not this run's or do not fit are logged, counted in the heartbeat and
+//      ignored (actor_input.h).
 // Run() returns when the participant's shutdown is requested (SIGINT/SIGTERM in qs-actor).
 #pragma once
 

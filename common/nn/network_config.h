@@ -27,7 +27,12 @@ struct PolicyNetConfig {
 
 // Checks ranges (ConfigError naming the field), including that the image survives the three
 // convolutions (image_size >= 36).
+// Also bounds the parameter count by kMaxParameters.
 void ValidateNetwork(const NetworkConfig& cfg);
+
+// PolicyNet's parameter count for cfg, computed without building it (widths within range).
+int64_t CountParameters(const NetworkConfig& cfg);
+constexpr int64_t kMaxParameters = int64_t{1} << 26;  // 256 MiB of floats
 
 // Validates and converts.
 PolicyNetConfig FromProto(const NetworkConfig& cfg);

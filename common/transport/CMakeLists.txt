@@ -14,6 +14,7 @@ target_sources(qs_common PRIVATE
   qos.cpp
   transport_config.cpp
   participant.cpp
+  envelope_cdr.cpp
   envelope_endpoint.cpp
   signal_shutdown.cpp
   transport_flags.cpp

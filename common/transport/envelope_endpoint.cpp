@@ -170,16 +170,14 @@ namespace {
 
 // A received envelope straight from Cyclone's serialised sample (dds_takecdr), so that the
 // payload is read where it lies instead of being copied into a deserialised qs_Envelope first:
-// one copy of every chunk fewer on the learner. The layout (proto/envelope.idl, @final) is a
-// 4-byte encoding header, then: string (uint32 length including the NUL, bytes), uint64 (aligned
-// to 8 in XCDR1, 4 in XCDR2), uint32 length, the payload bytes.
+// one copy of every chunk fewer on the learner (ParseEnvelopeCdr, envelope_cdr.h).
 class SerializedEnvelope {
  public:
   explicit SerializedEnvelope(ddsi_serdata* sd) : sd_(sd) {
     const uint32_t size = ddsi_serdata_size(sd);
     ref_sd_ = ddsi_serdata_to_ser_ref(sd, 0, size, &ref_);
     if (!ref_sd_ || ref_.iov_len != size) return;  // not contiguous: use the slow path
-    ok_ = Parse(static_cast<const uint8_t*>(ref_.iov_base), size);
+    ok_ = ParseEnvelopeCdr(static_cast<const uint8_t*>(ref_.iov_base), size, &view_);
   }
   ~SerializedEnvelope() {
     if (ref_sd_) ddsi_serdata_to_ser_unref(ref_sd_, &ref_);
@@ -191,52 +189,10 @@ class SerializedEnvelope {
   const EnvelopeView& view() const { return view_; }
 
  private:
-  bool Parse(const uint8_t* data, size_t size) {
-    if (size < 4 || data[0] != 0) return false;
-    const uint8_t kind = data[1];  // 0 CDR_BE, 1 CDR_LE, 6 CDR2_BE, 7 CDR2_LE
-    if (kind != 0 && kind != 1 && kind != 6 && kind != 7) return false;
-    little_ = (kind & 1) != 0;
-    const size_t max_align = kind >= 6 ? 4 : 8;
-    body_ = data + 4;
-    end_ = size - 4;
-    uint32_t source_len = 0, payload_len = 0;
-    uint64_t sequence = 0;
-    if (!U32(&source_len) || source_len == 0 || source_len > end_ - pos_) return false;
-    const char* source = reinterpret_cast<const char*>(body_ + pos_);
-    pos_ += source_len;
-    if (!Align(std::min<size_t>(8, max_align)) || !U64(&sequence) || !U32(&payload_len)) return false;
-    if (payload_len > end_ - pos_) return false;
-    view_ = EnvelopeView{std::string_view(source, source_len - 1), sequence, body_ + pos_, payload_len};
-    return true;
-  }
-  bool Align(size_t a) {
-    pos_ = (pos_ + a - 1) / a * a;
-    return pos_ <= end_;
-  }
-  bool U32(uint32_t* v) {
-    if (!Align(4) || end_ - pos_ < 4) return false;
-    const uint8_t* p = body_ + pos_;
-    *v = little_ ? (uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24)
-                 : (uint32_t(p[3]) | uint32_t(p[2]) << 8 | uint32_t(p[1]) << 16 | uint32_t(p[0]) << 24);
-    pos_ += 4;
-    return true;
-  }
-  bool U64(uint64_t* v) {
-    if (end_ - pos_ < 8) return false;
-    const uint8_t* p = body_ + pos_;
-    uint64_t x = 0;
-    for (int i = 0; i < 8; ++i) x |= uint64_t(p[little_ ? i : 7 - i]) << (8 * i);
-    *v = x;
-    pos_ += 8;
-    return true;
-  }
-
   ddsi_serdata* sd_;
   ddsi_serdata* ref_sd_ = nullptr;
   ddsrt_iovec_t ref_{};
-  bool ok_ = false, little_ = true;
-  const uint8_t* body_ = nullptr;
-  size_t pos_ = 0, end_ = 0;
+  bool ok_ = false;
   EnvelopeView view_;
 };
 

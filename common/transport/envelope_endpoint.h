@@ -19,6 +19,7 @@
 #include <string>
 #include <string_view>
 
+#include "common/transport/envelope_cdr.h"  // EnvelopeView
 #include "common/transport/participant.h"
 #include "common/transport/topics.h"
 #include "proto/config.pb.h"
@@ -64,15 +65,6 @@ class EnvelopeWriter {
   dds_entity_t writer_ = 0;
   dds_entity_t match_waitset_ = 0;
   uint64_t sequence_ = 0;
-};
-
-// One received envelope; data points into Cyclone's loaned sample and is valid only during the
-// callback it is passed to.
-struct EnvelopeView {
-  std::string_view source;
-  uint64_t sequence = 0;
-  const uint8_t* data = nullptr;
-  size_t size = 0;
 };
 
 // What a reader has seen, since it was created. Malformed payloads are counted, never thrown.

@@ -13,13 +13,19 @@
 #include <filesystem>
 #include <iostream>
 
+#include "actor/env/search_env.h"
+#include "actor/world/scenario.h"
 #include "common/cli.h"
+#include "common/config.h"
 #include "common/error.h"
 #include "common/host.h"
 #include "common/logging.h"
+#include "common/nn/network_config.h"
+#include "common/transport/transport_config.h"
 #include "common/transport/transport_flags.h"
 #include "deploy/train/in_process_trainer.h"
 #include "deploy/train/launcher.h"
+#include "learner/ppo/ppo_config.h"
 
 namespace qs {
 namespace {
@@ -60,6 +66,18 @@ int Main(int argc, char** argv) {
   if (cli.Has("--run")) cfg.set_run_id(cli.Get("--run"));
   cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
   ApplyTransportFlags(cli, cfg.mutable_transport());
+  // Refused here, in one line, rather than by the children it would start (whose errors reach
+  // the user only through qs-train's own report and their log files).
+  ValidateRunId(cfg.run_id());
+  ResolveScenario(cfg.scenario());
+  ValidateEnv(cfg.env());
+  nn::ValidateNetwork(cfg.network());
+  ValidatePpo(cfg.ppo());
+  ValidateTransport(cfg.transport());
+  RequireRange("--actors", cli.GetInt("--actors"), 1, 256);  // also: n_envs / actors below
+  if (cli.Has("--envs")) RequireRange("--envs", cli.GetInt("--envs"), 1, 1024);
+  RequireRange("--checkpoint-every", cli.GetInt("--checkpoint-every"), 1, 1000000);
+  RequireRange("--threads", cli.GetInt("--threads"), 1, 256);
 
   if (cli.GetSwitch("--in-process")) {
     pthread_sigmask(SIG_UNBLOCK, &stop, nullptr);  // Ctrl-C ends it; the last checkpoint stays

@@ -27,6 +27,7 @@
 #include "learner/ppo/ppo_updater.h"
 #include "learner/ppo/rollout_chunk.h"
 #include "learner/replay/rollout_store.h"
+#include "learner/service/side_input.h"
 #include "proto/episode.pb.h"
 #include "proto/metrics.pb.h"
 #include "proto/status.pb.h"
@@ -192,6 +193,7 @@ int64_t LearnerService::Run() {
   TrainingMetrics metrics;
   DroppedChunks& dropped = *metrics.mutable_dropped();
   EpisodeWindow window;
+  SideInputFilter side_filter(run);  // episodes and heartbeats of another run, NaN: counted, unused
   std::map<std::pair<uint32_t, uint32_t>, uint64_t> next_chunk;  // (actor, env) -> expected index
   std::map<uint32_t, Clock::time_point> actor_seen;
   int64_t filled = 0;
@@ -212,13 +214,14 @@ int64_t LearnerService::Run() {
     eps.clear();
     episode_reader.TakeAvailable(&eps, 256);
     for (const auto& e : eps) {
+      if (!side_filter.Episode(e.message)) continue;
       window.Add(e.message);
       if (recorder) recorder->AddEpisode(e.message);
     }
     beats.clear();
     status_reader.TakeAvailable(&beats, 256);
     for (const auto& b : beats) {
-      if (b.message.has_actor()) actor_seen[b.message.actor().actor_id()] = Clock::now();
+      if (side_filter.Status(b.message) && b.message.has_actor()) actor_seen[b.message.actor().actor_id()] = Clock::now();
     }
   };
   auto heartbeat = [&](ProcessState state) {
@@ -313,6 +316,7 @@ int64_t LearnerService::Run() {
     metrics.set_mean_policy_lag(static_cast<float>(lag_sum / rows));
     metrics.set_max_policy_lag(lag_max);
     dropped.set_unparsable(chunk_reader.counters().unparsable + chunk_reader.counters().empty);
+    side_filter.Fill(episode_reader.counters(), status_reader.counters(), metrics.mutable_rejected());
     window.Fill(metrics.mutable_episodes());
     if (recorder) {
       *metrics.mutable_recording() = recorder->status();

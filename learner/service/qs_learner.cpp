@@ -2,6 +2,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "actor/env/search_env.h"
+#include "actor/world/scenario.h"
 #include "common/cli.h"
 #include "common/config.h"
 #include "common/logging.h"
@@ -54,6 +56,10 @@ int Main(int argc, char** argv) {
       opt.config = from_run;
     }
   }
+  // The actors build worlds and envs from the config this learner publishes, and refuse one
+  // that does not validate (actor_input.h): refuse it here, before anyone waits on it.
+  ResolveScenario(opt.config.scenario());
+  ValidateEnv(opt.config.env());
   LearnerService service(opt, nullptr);  // validates before any DDS entity exists
   Participant participant(opt.config.transport(), "qs-learner");
   signals.Attach(&participant);

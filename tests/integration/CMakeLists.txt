@@ -7,9 +7,42 @@ target_compile_definitions(test_integration PRIVATE QS_LEARNER_BIN="$<TARGET_FIL
                                                     QS_MONITOR_BIN="$<TARGET_FILE:qs-monitor>")
 add_dependencies(test_integration qs-learner qs-actor qs-train qs-monitor)
 
+# Faults (stale chunks, no actors for 30 s) and garbage on every topic, against real processes.
+qs_add_test(test_integration_faults faults_test.cpp hostile_input_test.cpp PROPERTIES LABELS integration TIMEOUT 300)
+target_link_libraries(test_integration_faults PRIVATE qs_learner)
+target_compile_definitions(test_integration_faults PRIVATE QS_LEARNER_BIN="$<TARGET_FILE:qs-learner>"
+                                                           QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>")
+add_dependencies(test_integration_faults qs-learner qs-actor)
+
+# Bad flags, values and config fields for every binary: exit != 0, one line naming the field.
+qs_add_test(test_bad_command_line bad_command_line_test.cpp PROPERTIES LABELS integration TIMEOUT 300)
+target_link_libraries(test_bad_command_line PRIVATE qs_common)
+set(qs_cli_bins qs-learner qs-actor qs-train qs-monitor qs-eval qs-bench qs-render)
+target_compile_definitions(test_bad_command_line PRIVATE QS_LEARNER_BIN="$<TARGET_FILE:qs-learner>"
+  QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>" QS_TRAIN_BIN="$<TARGET_FILE:qs-train>"
+  QS_MONITOR_BIN="$<TARGET_FILE:qs-monitor>" QS_EVAL_BIN="$<TARGET_FILE:qs-eval>"
+  QS_BENCH_BIN="$<TARGET_FILE:qs-bench>" QS_RENDER_BIN="$<TARGET_FILE:qs-render>")
+if(TARGET qs-replay)
+  target_compile_definitions(test_bad_command_line PRIVATE QS_REPLAY_BIN="$<TARGET_FILE:qs-replay>")
+  list(APPEND qs_cli_bins qs-replay)
+endif()
+add_dependencies(test_bad_command_line ${qs_cli_bins})
+
+# Several hosts on one machine: network namespaces joined through a bridge (root; skips
+# otherwise), and two runs on one domain (loopback). About 17 s and 2 s on two loaded cores; the
+# timeout covers the longest waits the tests allow before they fail.
+qs_add_test(test_netns netns_test.cpp PROPERTIES LABELS integration TIMEOUT 240)
+target_compile_definitions(test_netns PRIVATE QS_LEARNER_BIN="$<TARGET_FILE:qs-learner>" QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>")
+target_link_libraries(test_netns PRIVATE qs_learner)
+add_dependencies(test_netns qs-learner qs-actor)
+qs_add_test(test_run_isolation run_isolation_test.cpp PROPERTIES LABELS integration TIMEOUT 240)
+target_compile_definitions(test_run_isolation PRIVATE QS_LEARNER_BIN="$<TARGET_FILE:qs-learner>" QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>")
+target_link_libraries(test_run_isolation PRIVATE qs_learner)
+add_dependencies(test_run_isolation qs-learner qs-actor)
+
 # The rollout store with real processes (record, stats, publish into a --from-replay learner,
 # render, disk full) and kill -9 of the learner mid-update. About half a minute each.
-qs_add_test(test_replay_integration replay_test.cpp learner_crash_test.cpp)
+qs_add_test(test_replay_integration replay_test.cpp learner_crash_test.cpp PROPERTIES LABELS integration TIMEOUT 240)
 target_link_libraries(test_replay_integration PRIVATE qs_replay)
 target_compile_definitions(test_replay_integration PRIVATE QS_LEARNER_BIN="$<TARGET_FILE:qs-learner>"
                                                            QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>"

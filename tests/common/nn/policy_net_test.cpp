@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "common/error.h"
 #include "tests/common/nn/gradcheck.h"
 
 namespace qs::nn {
@@ -71,6 +72,28 @@ TEST(PolicyNetTest, ThesisLayout) {
     end += t.size();
   }
   EXPECT_EQ(end, net.num_params());
+}
+
+// CountParameters (what ValidateNetwork bounds before anything is allocated) is the layout's size.
+TEST(PolicyNetTest, CountParametersMatchesTheLayoutAndHugeNetworksAreRefused) {
+  NetworkConfig thesis;
+  EXPECT_EQ(CountParameters(thesis), PolicyNet(FromProto(thesis)).num_params());
+  NetworkConfig small;
+  small.set_image_size(40);
+  small.set_conv1_channels(3);
+  small.set_conv2_channels(5);
+  small.set_conv3_channels(2);
+  small.set_encoder_features(7);
+  small.set_action_features(4);
+  small.set_lstm_hidden(6);
+  small.set_head_hidden(5);
+  small.set_n_actions(3);
+  EXPECT_EQ(CountParameters(small), PolicyNet(FromProto(small)).num_params());
+  NetworkConfig huge;  // every width within its range; 10^11 parameters together
+  huge.set_image_size(1024);
+  huge.set_conv3_channels(1024);
+  huge.set_encoder_features(8192);
+  EXPECT_THROW(ValidateNetwork(huge), ConfigError);
 }
 
 TEST(PolicyNetTest, LayoutHashDependsOnShapesOnly) {
