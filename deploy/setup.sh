@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libgmock-dev
   gnuplot-nox
   iproute2 procps
+  clang libclang-rt-14-dev   # libFuzzer and the sanitizer runtimes for deploy/fuzz.sh
 )
 if [[ "${1:-}" == "--reference" ]]; then
   packages+=(python3 python3-numpy python3-torch python3-scipy)
