@@ -28,6 +28,18 @@ if(TARGET qs-replay)
 endif()
 add_dependencies(test_bad_command_line ${qs_cli_bins})
 
+# Several hosts on one machine: network namespaces joined through a bridge (root; skips
+# otherwise), and two runs on one domain (loopback). About 17 s and 2 s on two loaded cores; the
+# timeout covers the longest waits the tests allow before they fail.
+qs_add_test(test_netns netns_test.cpp PROPERTIES LABELS integration TIMEOUT 240)
+target_compile_definitions(test_netns PRIVATE QS_LEARNER_BIN="$<TARGET_FILE:qs-learner>" QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>")
+target_link_libraries(test_netns PRIVATE qs_learner)
+add_dependencies(test_netns qs-learner qs-actor)
+qs_add_test(test_run_isolation run_isolation_test.cpp PROPERTIES LABELS integration TIMEOUT 240)
+target_compile_definitions(test_run_isolation PRIVATE QS_LEARNER_BIN="$<TARGET_FILE:qs-learner>" QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>")
+target_link_libraries(test_run_isolation PRIVATE qs_learner)
+add_dependencies(test_run_isolation qs-learner qs-actor)
+
 # The rollout store with real processes (record, stats, publish into a --from-replay learner,
 # render, disk full) and kill -9 of the learner mid-update. About half a minute each.
 qs_add_test(test_replay_integration replay_test.cpp learner_crash_test.cpp)
