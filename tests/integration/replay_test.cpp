@@ -284,5 +284,29 @@ TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
   fs::remove_all(dir);
 }
 
+TEST(ReplayTest, RecordRolloutsFalseRecordsNothing) {
+  const fs::path dir = fs::temp_directory_path() / ("qs_it_norec_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const uint32_t domain = ReplayDomain(13);
+  const std::string run = "it-no-recording", D = std::to_string(domain);
+  testing::KillChildrenOnExit children;
+  { std::ofstream(dir / "tiny.pbtxt") << TinyConfig(run, domain, 64); }
+  const pid_t learner = children.Add(testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
+                                                     (dir / "runs").string(), "--set", "storage.record_rollouts=false"},
+                                                    (dir / "learner.log").string()));
+  const pid_t actor =
+      children.Add(testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain=" + D}, (dir / "actor.log").string()));
+  const int status = testing::WaitExit(learner, 120s);
+  testing::Stop(actor);
+  ASSERT_TRUE(ExitedOk(status)) << ReadText(dir / "learner.log");
+  const auto metrics = Lines(dir / "runs" / run / "metrics.jsonl");
+  ASSERT_EQ(metrics.size(), 1u);
+  EXPECT_NE(metrics[0].find("\"recording\": {\"enabled\": false, \"active\": false, \"chunks\": 0,"), std::string::npos)
+      << metrics[0];
+  EXPECT_FALSE(fs::exists(dir / "runs" / run / "rollouts"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace qs
