@@ -1,6 +1,7 @@
 #include "learner/replay/replay_stats.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -13,7 +14,9 @@ namespace {
 
 using EpisodeKey = std::tuple<uint32_t, uint32_t, uint64_t>;
 
+// JSON has no NaN or infinity: a file from elsewhere could hold them.
 std::string Number(double v) {
+  if (!std::isfinite(v)) return "null";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
