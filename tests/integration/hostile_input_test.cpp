@@ -302,10 +302,14 @@ TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
   std::cout << "[ figures  ] VmRSS kB learner " << learner_rss0 << " -> " << learner_rss << " (peak " << learner_hwm
             << "), actor " << actor_rss0 << " -> " << actor_rss << " (peak " << actor_hwm << ")\n";
   // (Measured: 22 -> 27 MB, peak 36, learner; 19 -> 30 MB actor; a 4 MB payload is the largest.)
+  // Under AddressSanitizer freed blocks stay resident in its quarantine (256 MB by design), so
+  // the bound is asserted by the Release build only; the sanitizer build checks for leaks.
+#ifndef __SANITIZE_ADDRESS__
   EXPECT_LT(learner_hwm - learner_rss0, 128 * 1024);
   EXPECT_LT(actor_hwm - actor_rss0, 128 * 1024);
   EXPECT_LT(learner_rss - learner_rss0, 64 * 1024);
   EXPECT_LT(actor_rss - actor_rss0, 64 * 1024);
+#endif
 
   // And both stop in order when asked.
   testing::Stop(actor);
