@@ -69,7 +69,10 @@ inline void KillMatching(const std::string& needle) {
 }
 
 // Kills, when it goes out of scope, whatever a test started that is still running: a failed
-// ASSERT must not leave learners and actors behind.
+// ASSERT must not leave learners and actors behind. For processes a test did not start itself
+// (qs-train's children). Each needle must be unique to the test, e.g. its temporary folder or a
+// run id that carries the test's pid: a shared one such as "--domain 42 " also matched another
+// concurrent test's processes and killed them.
 struct KillOnExit {
   std::vector<std::string> needles;
   ~KillOnExit() {

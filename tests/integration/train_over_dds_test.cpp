@@ -44,8 +44,8 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const uint32_t domain = TestDomain();
-  const std::string run = "it-three-updates";
-  testing::KillOnExit cleanup{{"--domain " + std::to_string(domain) + " ", dir.string()}};
+  const std::string run = "it-three-updates-" + std::to_string(getpid());
+  testing::KillOnExit cleanup{{"--run " + run + " ", dir.string()}};
   { std::ofstream(dir / "tiny.pbtxt") << TinyConfig(run, domain); }
 
   // The test listens like any subscriber would (qs-monitor does the same).
@@ -147,8 +147,8 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const uint32_t domain = TestDomain() + 1;
-  const std::string run = "it-supervised";
-  testing::KillOnExit cleanup{{"--domain " + std::to_string(domain) + " ", dir.string()}};
+  const std::string run = "it-supervised-" + std::to_string(getpid());
+  testing::KillOnExit cleanup{{"--run " + run + " ", dir.string()}};
   std::string cfg = TinyConfig(run, domain);
   { std::ofstream(dir / "tiny.pbtxt") << cfg; }
   const pid_t train = testing::Spawn({QS_TRAIN_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
@@ -168,7 +168,7 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
       std::string cmd = ReadFile(entry.path() / "cmdline");
       std::replace(cmd.begin(), cmd.end(), '\0', ' ');
       // This test's actor 0 only: other runs (a concurrent CI run, say) may use the same names.
-      if (cmd.find("qs-actor") != std::string::npos && cmd.find("--domain " + std::to_string(domain) + " ") != std::string::npos &&
+      if (cmd.find("qs-actor") != std::string::npos && cmd.find("--run " + run + " ") != std::string::npos &&
           cmd.find("--actor-id 0 ") != std::string::npos) {
         victim = static_cast<pid_t>(std::stol(name));
       }
@@ -184,7 +184,7 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   const int train_status = testing::WaitExit(train, 150s);
   if (train_status == -1) {
     testing::Stop(train);
-    testing::KillMatching("--domain " + std::to_string(domain) + " ");  // children left behind
+    testing::KillMatching("--run " + run + " ");  // children left behind
     testing::KillMatching(dir.string());
   }
   const int monitor_status = testing::WaitExit(monitor, 30s);
@@ -216,8 +216,8 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const uint32_t domain = TestDomain() + 2;
-  const std::string run = "it-resume";
-  testing::KillOnExit cleanup{{"--domain " + std::to_string(domain), dir.string()}};
+  const std::string run = "it-resume-" + std::to_string(getpid());
+  testing::KillOnExit cleanup{{"--run " + run + " ", dir.string()}};
   std::string cfg = TinyConfig(run, domain);
   cfg.replace(cfg.find("total_steps: 192"), 16, "total_steps: 6400");
   { std::ofstream(dir / "tiny.pbtxt") << cfg; }
