@@ -103,6 +103,10 @@ std::string MetricsJson(const TrainingMetrics& m) {
      << ", \"actors_alive\": " << m.actors_alive() << ", \"dropped\": {\"unparsable\": " << d.unparsable()
      << ", \"wrong_run\": " << d.wrong_run() << ", \"bad_shape\": " << d.bad_shape() << ", \"non_finite\": " << d.non_finite()
      << ", \"bad_value\": " << d.bad_value() << ", \"stale\": " << d.stale() << ", \"lost\": " << d.lost() << "}";
+  const RejectedInput& x = m.rejected();
+  os << ", \"rejected\": {\"episode_unparsable\": " << x.episode_unparsable() << ", \"episode_wrong_run\": "
+     << x.episode_wrong_run() << ", \"episode_bad_value\": " << x.episode_bad_value() << ", \"status_unparsable\": "
+     << x.status_unparsable() << ", \"status_wrong_run\": " << x.status_wrong_run() << "}";
   const RecordingStatus& r = m.recording();
   os << ", \"recording\": {\"enabled\": " << (r.enabled() ? "true" : "false") << ", \"active\": "
      << (r.active() ? "true" : "false") << ", \"chunks\": " << r.chunks() << ", \"episodes\": " << r.episodes()

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <random>
+#include <sstream>
 
 #include "common/config.h"
 #include "common/nn/network_config.h"
@@ -317,6 +318,15 @@ TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
   const int status = testing::WaitExit(learner, 30s);
   ASSERT_NE(status, -1) << logs();
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << logs();
+  // The counts are in the run's metrics.jsonl too (its last line: no garbage came after m).
+  std::istringstream jsonl(testing::ReadText(dir / "runs" / run / "metrics.jsonl"));
+  std::string line, last;
+  while (std::getline(jsonl, line)) last = line;
+  EXPECT_NE(last.find("\"episode_bad_value\": " + std::to_string(want_side.episode_bad_value()) +
+                      ", \"status_unparsable\": " + std::to_string(want_side.status_unparsable()) +
+                      ", \"status_wrong_run\": " + std::to_string(want_side.status_wrong_run())),
+            std::string::npos)
+      << last;
   fs::remove_all(dir);
 }
 
