@@ -1,7 +1,10 @@
 // qs-actor: one actor process with K environments; joins a run by id (actor/service/actor_service.h).
 #include <omp.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 
 #include "actor/service/actor_service.h"
@@ -23,6 +26,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--actor-id", "N", "this actor's id; seeds its worlds (distinct per actor)", "0");
   cli.AddFlag("--envs", "K", "environments in this process", "4");
   cli.AddFlag("--threads", "N", "threads for env stepping and the policy network (one per core given to this actor)", "1");
+  cli.AddFlag("--nice", "N", "scheduling niceness, 0..19 (qs-train gives 10: see deploy/train/launcher.h)", "0");
   cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
@@ -42,6 +46,10 @@ int Main(int argc, char** argv) {
   // 3/4 of its CPU went to spinning, taken from the learner and the other actors on the host.
   RequireRange("--threads", opt.threads, 1, 256);
   omp_set_num_threads(opt.threads);
+  // Before the DDS threads exist, which inherit it (Linux's niceness is per thread).
+  const int nice = cli.GetInt("--nice");
+  RequireRange("--nice", nice, 0, 19);
+  if (nice > 0 && setpriority(PRIO_PROCESS, 0, nice) != 0) throw IoError(std::string("--nice: setpriority failed: ") + std::strerror(errno));
   SetupLogging("actor-" + std::to_string(opt.actor_id), cli.Get("--log-level"));
   TransportConfig transport;
   ApplyTransportFlags(cli, &transport);

@@ -10,12 +10,16 @@
 //                              what one qs-actor process does per core, less the DDS writes;
 //   learner_update_seconds:    one PpoUpdater::Update over the run's batch (n_envs x n_steps,
 //                              n_epochs) with all OpenMP threads, on random well-formed data;
-//   ideal_env_steps_per_s:     what the cores could sustain if both kinds of work shared them
-//                              with no loss: cores / (1/actor rate + threads x update s / batch).
+//   alternating_env_steps_per_s: the rate if collection and update took turns, each with every
+//                              core (one actor per core, then the update on all threads), as a
+//                              synchronous PPO does: 1 / (update s / batch + 1 / (cores x actor
+//                              rate)). qs-train overlaps them (chunks one policy version old are
+//                              accepted), so it should beat this.
 // End to end: `qs-train --actors N --envs K --steps (U + 1) x batch` as a child process (the
 // binaries beside this one), on a run folder in /tmp that is removed afterwards; the figure is
 // the median of the learner's per-update env_steps_per_s over updates 2 .. U + 1 (update 1
-// includes start-up), printed with the ideal rate as its baseline.
+// includes start-up), printed with the alternating rate as its baseline.
+//   --actor-nice N is passed to qs-train (its default 10 otherwise), to compare schedules.
 #include <fcntl.h>
 #include <omp.h>
 #include <signal.h>
@@ -26,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -91,6 +96,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
   cli.AddFlag("--envs", "K", "envs per actor", "8");
   cli.AddFlag("--updates", "U", "timed updates (one more is run first and not counted)", "4");
   cli.AddFlag("--reps", "R", "repetitions of each component measurement", "3");
+  cli.AddFlag("--actor-nice", "N", "passed to qs-train (default: qs-train's own)");
   cli.AddSwitch("--no-end-to-end", "only the component rates");
   cli.Parse(static_cast<int>(argv.size()), argv.data());
   if (cli.help()) {
@@ -108,9 +114,11 @@ int RunTrainBench(const std::vector<std::string>& args) {
   ValidatePpo(ppo);
   const int64_t batch_steps = static_cast<int64_t>(ppo.n_envs()) * ppo.n_steps();
   const int cores = omp_get_num_procs(), threads = omp_get_max_threads();
+  const std::string nice = cli.Has("--actor-nice") ? cli.Get("--actor-nice") : "qs-train's default";
   const std::string extra = "\"actors\": " + std::to_string(actors) + ", \"envs_per_actor\": " + std::to_string(envs) +
                             ", \"cores\": " + std::to_string(cores) + ", \"epochs\": " + std::to_string(ppo.n_epochs()) +
-                            ", \"batch_steps\": " + std::to_string(batch_steps);
+                            ", \"batch_steps\": " + std::to_string(batch_steps) +
+                            ", \"actor_nice\": \"" + nice + "\"";
   const ScenarioConfig scenario = ResolveScenario(cfg.scenario());
   const nn::PolicyNetConfig net_cfg = nn::FromProto(cfg.network());
   Rng rng(7);
@@ -187,8 +195,8 @@ int RunTrainBench(const std::vector<std::string>& args) {
          extra + ", \"threads\": " + std::to_string(threads)});
   Print({"train", "learner_env_steps_per_s", "steps/s", batch_steps / update_seconds, "", 0, reps,
          extra + ", \"threads\": " + std::to_string(threads)});
-  const double ideal = cores / (1.0 / actor_1core + threads * update_seconds / batch_steps);
-  Print({"train", "ideal_env_steps_per_s", "steps/s", ideal, "", 0, 0, extra});
+  const double alternating = 1.0 / (update_seconds / batch_steps + 1.0 / (std::min(cores, actors) * actor_1core));
+  Print({"train", "alternating_env_steps_per_s", "steps/s", alternating, "", 0, 0, extra});
   if (cli.GetSwitch("--no-end-to-end")) return 0;
 
   // 3. End to end: qs-train as a user runs it.
@@ -201,6 +209,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
                                  "--steps", std::to_string((updates + 1) * batch_steps), "--checkpoint-every", "1000"};
   if (cli.Has("--config")) child.insert(child.end(), {"--config", cli.Get("--config")});
   for (const auto& s : cli.GetAll("--set")) child.insert(child.end(), {"--set", s});
+  if (cli.Has("--actor-nice")) child.insert(child.end(), {"--actor-nice", cli.Get("--actor-nice")});
   // A domain of its own, so that other runs on this host are not disturbed (and do not disturb).
   child.insert(child.end(), {"--domain", std::to_string(100 + getpid() % 100)});
   const int status = RunChild(child, dir + "/qs-train.log");
@@ -227,7 +236,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
                              std::to_string(updates + 1) + "; see " + dir);
   }
   const double e2e = Median(rates);
-  Line l{"train", "end_to_end_env_steps_per_s", "steps/s", e2e, "ideal_env_steps_per_s", e2e / ideal,
+  Line l{"train", "end_to_end_env_steps_per_s", "steps/s", e2e, "alternating_env_steps_per_s", e2e / alternating,
          static_cast<int>(rates.size()),
          extra + ", \"mean_over_updates\": " + std::to_string((last_steps - first_steps) / (last_wall - first_wall)) +
              ", \"mean_policy_lag\": " + std::to_string(lag / rates.size())};

@@ -60,6 +60,7 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& log_path) {
 int RunLauncher(const LaunchOptions& o) {
   RequireRange("--actors", o.actors, 1, 256);
   RequireRange("--envs", o.envs_per_actor, 1, 1024);
+  RequireRange("--actor-nice", o.actor_nice, 0, 19);
   const std::string learner_bin = o.bin_dir + "/qs-learner", actor_bin = o.bin_dir + "/qs-actor";
   for (const auto& b : {learner_bin, actor_bin}) {
     if (access(b.c_str(), X_OK) != 0) throw IoError("cannot find " + b + " (build it: cmake --build --preset release)");
@@ -94,7 +95,8 @@ int RunLauncher(const LaunchOptions& o) {
   std::map<int, pid_t> actors;  // actor id -> pid
   auto start_actor = [&](int id) {
     actors[id] = Spawn({actor_bin, "--run", cfg.run_id(), "--actor-id", std::to_string(id), "--envs",
-                        std::to_string(o.envs_per_actor), "--domain", domain, "--profile", cfg.transport().profile()},
+                        std::to_string(o.envs_per_actor), "--domain", domain, "--profile", cfg.transport().profile(),
+                        "--nice", std::to_string(o.actor_nice)},
                        run_dir + "/logs/actor-" + std::to_string(id) + ".log");
   };
   for (int id = 0; id < o.actors; ++id) start_actor(id);

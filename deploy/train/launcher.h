@@ -10,6 +10,9 @@
 //   * shows one live progress line from the run's TrainingMetrics (env steps, steps/s, updates,
 //     return, success rate, ETA), subscribing like any other DDS reader;
 //   * stops when the learner exits (at the step budget) and returns its exit code.
+//   * runs the actors at niceness actor_nice (10): the learner's update is the larger share of
+//     the work and waits for its slowest OpenMP thread, so on shared cores it comes first and
+//     the actors fill the gaps (2 actors on 2 cores: ~340 -> ~390 env steps/s, docs/benchmarks.md).
 // Children's output goes to <run_dir>/logs/{learner,actor-N}.log.
 #pragma once
 
@@ -27,6 +30,7 @@ struct LaunchOptions {
   int envs_per_actor = 4;
   int checkpoint_every = 10;
   int max_restarts = 20;
+  int actor_nice = 10;         // 0..19
 };
 
 // Returns the learner's exit code (0 on a completed budget). ConfigError / IoError for bad input.

@@ -51,6 +51,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--runs-dir", "DIR", "where run folders live", "runs");
   cli.AddFlag("--actors", "N", "actor processes (default: one per spare core)", std::to_string(std::max(1L, cores - 1)));
   cli.AddFlag("--envs", "K", "envs per actor (default: ppo.n_envs spread over the actors)");
+  cli.AddFlag("--actor-nice", "N", "niceness of the actors (0..19): the learner's update comes first on shared cores", "10");
   cli.AddFlag("--checkpoint-every", "N", "save the weights every N updates", "10");
   cli.AddSwitch("--in-process", "envs, network and PPO in one process, no DDS");
   cli.AddFlag("--threads", "N", "with --in-process: env-stepping threads", std::to_string(cores));
@@ -105,6 +106,7 @@ int Main(int argc, char** argv) {
   opt.envs_per_actor = cli.Has("--envs") ? cli.GetInt("--envs")
                                          : std::max(1, static_cast<int>((cfg.ppo().n_envs() + opt.actors - 1) / opt.actors));
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
+  opt.actor_nice = cli.GetInt("--actor-nice");
   return RunLauncher(opt);
 }
 

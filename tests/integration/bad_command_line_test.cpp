@@ -109,6 +109,7 @@ TEST_F(BadCommandLineTest, QsActor) {
   Check({{QS_ACTOR_BIN, "--run", "r", "--envs", "four", "--domain", domain_}, "--envs"});
   Check({{QS_ACTOR_BIN, "--run", "r", "--actor-id", "-1", "--domain", domain_}, "--actor-id"});
   Check({{QS_ACTOR_BIN, "--run", "r", "--domain", "231"}, "domain"});
+  Check({{QS_ACTOR_BIN, "--run", "r", "--nice", "-5", "--domain", domain_}, "--nice"});
   Check({{QS_ACTOR_BIN, "--run", "r", "--log-level", "loud", "--domain", domain_}, "--log-level"});
 }
 
@@ -119,6 +120,7 @@ TEST_F(BadCommandLineTest, QsTrain) {
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--actors", "0"}, "--actors"});
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--envs", "x"}, "--envs"});
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--envs", "0"}, "--envs"});
+  Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--actor-nice", "20"}, "--actor-nice"});
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--set", "network.lstm_hidden=0"}, "network.lstm_hidden"});
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--in-process", "--threads", "0"}, "--threads"});
 }
