@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "learner/optim/adam.h"
@@ -47,6 +48,27 @@ TEST(GradClipTest, ScalesOnlyAboveTheLimit) {
   std::vector<float> bad = {1.0f, std::nanf("")};
   EXPECT_FALSE(std::isfinite(ClipGradNorm(bad.data(), 2, 0.5)));
   EXPECT_EQ(bad[0], 1.0f);
+}
+
+// The norm must not depend on where the gradients lie in memory: a restored learner's buffers
+// are elsewhere than the uninterrupted one's, and its clip must use the same bits
+// (CheckpointStoreTest). A vectorised reduction that aligned its lanes to the pointer would not.
+TEST(GradClipTest, NormIsTheSameBitsAtEveryAlignment) {
+  const int64_t n = 100003;
+  std::vector<float> base(n);
+  uint64_t x = 88172645463325252ull;
+  for (auto& v : base) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    v = static_cast<float>(static_cast<double>(x >> 11) / 9007199254740992.0 - 0.5) * 1e-3f;
+  }
+  std::vector<float> buf(n + 64);
+  double first = 0;
+  for (int offset = 0; offset < 32; ++offset) {
+    std::copy(base.begin(), base.end(), buf.begin() + offset);
+    const double norm = GlobalNorm(buf.data() + offset, n);
+    if (offset == 0) first = norm;
+    EXPECT_EQ(std::memcmp(&norm, &first, sizeof norm), 0) << "offset " << offset << ": " << norm << " vs " << first;
+  }
 }
 
 TEST(ScheduleTest, DropsAfterTheConfiguredSteps) {
