@@ -85,7 +85,7 @@ void Conv2dForward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_st
   const auto B = Row(b, s.out_c);                    // [OC]
   const double work = static_cast<double>(n) * pix * P * s.out_c;
   ForChunks(chunks, work, [&](int64_t c, int) {
-    thread_local std::vector<T> col_buf;
+    thread_local AlignedVector<T> col_buf;
     const int64_t first = c * spc, count = std::min(spc, n - first), rows = count * pix;
     T* col = Reserve(col_buf, rows * P);             // [count * OH * OW, P]
     Im2Col(s, first, count, in, in_stride, in_scale, col);
@@ -106,7 +106,7 @@ void Conv2dBackward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_s
   std::vector<T> partial(static_cast<size_t>(max_threads * (OC * P + OC)), T(0));
   const double work = static_cast<double>(n) * pix * P * OC * (din ? 2 : 1);
   const int used = ForChunks(chunks, work, [&](int64_t c, int tid) {
-    thread_local std::vector<T> col_buf, dcol_buf;
+    thread_local AlignedVector<T> col_buf, dcol_buf;
     const int64_t first = c * spc, count = std::min(spc, n - first), rows = count * pix;
     T* col = Reserve(col_buf, rows * P);             // [count * OH * OW, P]
     Im2Col(s, first, count, in, in_stride, in_scale, col);

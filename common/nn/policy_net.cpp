@@ -67,21 +67,21 @@ struct PolicyNetT<T>::Offsets {
 // the gradient buffers of the backward. Every buffer is [N, ...] row-major.
 template <typename T>
 struct PolicyNetT<T>::Workspace {
-  std::vector<T> a1[PolicyNetConfig::kImages];    // [N, OH1, OW1, C1] post-ReLU
-  std::vector<T> a2[PolicyNetConfig::kImages];    // [N, OH2, OW2, C2]
-  std::vector<T> a3[PolicyNetConfig::kImages];    // [N, OH3, OW3, C3] = FC input (y, x, c order)
-  std::vector<T> feat[PolicyNetConfig::kImages];  // [N, F] post-ReLU
-  std::vector<T> av;                              // [N, V] action vector as T
-  std::vector<T> emb;                             // [N, E] post-ReLU
-  std::vector<T> x;                               // [N, 3F + E] LSTM input
-  std::vector<T> gates, hp, cp, c, h;             // [N, 4H], [N, H] x 4 (LstmCache)
-  std::vector<T> actor_hidden, logits;            // [N, 64], [N, A]
-  std::vector<T> critic_hidden, values;           // [N, 64], [N]
+  AlignedVector<T> a1[PolicyNetConfig::kImages];    // [N, OH1, OW1, C1] post-ReLU
+  AlignedVector<T> a2[PolicyNetConfig::kImages];    // [N, OH2, OW2, C2]
+  AlignedVector<T> a3[PolicyNetConfig::kImages];    // [N, OH3, OW3, C3] = FC input (y, x, c order)
+  AlignedVector<T> feat[PolicyNetConfig::kImages];  // [N, F] post-ReLU
+  AlignedVector<T> av;                              // [N, V] action vector as T
+  AlignedVector<T> emb;                             // [N, E] post-ReLU
+  AlignedVector<T> x;                               // [N, 3F + E] LSTM input
+  AlignedVector<T> gates, hp, cp, c, h;             // [N, 4H], [N, H] x 4 (LstmCache)
+  AlignedVector<T> actor_hidden, logits;            // [N, 64], [N, A]
+  AlignedVector<T> critic_hidden, values;           // [N, 64], [N]
   // Backward only. Encoders are differentiated one after the other and share d_a*.
-  std::vector<T> d_a1, d_a2, d_a3;                // [N, OH, OW, C] of one encoder
-  std::vector<T> d_feat[PolicyNetConfig::kImages];// [N, F]
-  std::vector<T> d_emb, dx, dh, dgates;           // [N, E], [N, 3F+E], [N, H], [N, 4H]
-  std::vector<T> d_hidden;                        // [N, 64] head scratch
+  AlignedVector<T> d_a1, d_a2, d_a3;                // [N, OH, OW, C] of one encoder
+  AlignedVector<T> d_feat[PolicyNetConfig::kImages];// [N, F]
+  AlignedVector<T> d_emb, dx, dh, dgates;           // [N, E], [N, 3F+E], [N, H], [N, 4H]
+  AlignedVector<T> d_hidden;                        // [N, 64] head scratch
   // The state entering step 0 (the forward reads it there; the backward needs nothing of it).
   int64_t steps = 0, batch = 0;
 
@@ -280,7 +280,7 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
   const int64_t H = cfg.lstm_hidden, Hh = cfg.head_hidden, A = cfg.n_actions, X = cfg.concat_features();
   const T* P = params_.data();
   T* G = grads_.data();
-  auto zeroed = [](std::vector<T>& v, int64_t n) {
+  auto zeroed = [](AlignedVector<T>& v, int64_t n) {
     T* p = Reserve(v, n);
     std::fill(p, p + n, T(0));
     return p;

@@ -120,7 +120,7 @@ class PolicyNetT {
   PolicyNetConfig cfg_;
   ParamLayout layout_;
   std::unique_ptr<Offsets> off_;
-  std::vector<T> params_, grads_;
+  AlignedVector<T> params_, grads_;  // aligned: see AlignedVector in common/nn/tensor.h
   std::unique_ptr<Workspace> act_ws_, train_ws_;
   SequenceInput last_;  // the input of the last Evaluate
 };

@@ -45,10 +45,18 @@ inline Eigen::Map<const RowVec<T>> Row(const T* ptr, int64_t n) {
   return Eigen::Map<const RowVec<T>>(ptr, n);
 }
 
+// A buffer that starts on a 64-byte boundary. Eigen's vectorised loops for small products and
+// reductions start at the first aligned element, so where a buffer lies decides the order of
+// their sums. Two networks (an uninterrupted learner and a restored one) whose buffers lie at
+// different alignments then compute the same update to within rounding, not bit for bit. With
+// every workspace aligned, the order depends on the shapes alone.
+template <typename T>
+using AlignedVector = std::vector<T, Eigen::aligned_allocator<T>>;
+
 // Grows v to at least n elements (never shrinks, so repeated calls do not reallocate) and returns
 // its data. Contents are unspecified.
-template <typename T>
-inline T* Reserve(std::vector<T>& v, int64_t n) {
+template <typename T, typename Alloc>
+inline T* Reserve(std::vector<T, Alloc>& v, int64_t n) {
   if (static_cast<int64_t>(v.size()) < n) v.resize(static_cast<size_t>(n));
   return v.data();
 }

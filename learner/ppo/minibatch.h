@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/nn/tensor.h"
 #include "common/random.h"
 #include "learner/ppo/gae.h"
 #include "learner/ppo/rollout_batch.h"
@@ -25,7 +26,7 @@ struct Minibatch {
   std::vector<float> old_values;       // [L, B]
   std::vector<float> advantages;       // [L, B] as computed by GAE (normalised by the loss)
   std::vector<float> returns;          // [L, B]
-  std::vector<float> h0, c0;           // [B, H]
+  nn::AlignedVector<float> h0, c0;     // [B, H]; aligned: see common/nn/tensor.h
   int64_t samples() const { return steps * batch; }
 };
 
