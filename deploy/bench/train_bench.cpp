@@ -20,10 +20,7 @@
 // the median of the learner's per-update env_steps_per_s over updates 2 .. U + 1 (update 1
 // includes start-up), printed with the alternating rate as its baseline.
 //   --actor-nice N is passed to qs-train (its default 10 otherwise), to compare schedules.
-#include <fcntl.h>
 #include <omp.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,6 +43,7 @@
 #include "common/host.h"
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
+#include "common/process.h"
 #include "common/random.h"
 #include "deploy/bench/benches.h"
 #include "deploy/bench/random_batch.h"
@@ -53,24 +51,12 @@
 #include "learner/ppo/ppo_config.h"
 #include "learner/ppo/ppo_updater.h"
 
-extern char** environ;
-
 namespace qs::bench {
 namespace {
 
 // Runs argv with stdout and stderr to log_path and waits; returns the exit status.
 int RunChild(const std::vector<std::string>& argv, const std::string& log_path) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw IoError("cannot start " + argv[0] + ": " + std::strerror(rc));
+  const pid_t pid = SpawnLogged(argv, log_path);
   int status = 0;
   waitpid(pid, &status, 0);
   return status;

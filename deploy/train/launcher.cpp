@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,45 +16,15 @@
 
 #include "common/config.h"
 #include "common/error.h"
+#include "common/process.h"
 #include "common/transport/participant.h"
 #include "common/transport/reader.h"
 #include "common/transport/transport_config.h"
 #include "proto/metrics.pb.h"
 
-extern char** environ;
-
 namespace qs {
-namespace {
 
 using namespace std::chrono_literals;
-
-pid_t Spawn(const std::vector<std::string>& argv, const std::string& log_path) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  // Children start with default signal handling and nothing blocked: qs-train's own mask (it
-  // waits for SIGINT/SIGTERM itself) must not leak into them.
-  sigset_t none, all;
-  sigemptyset(&none);
-  sigfillset(&all);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &all);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &actions, &attr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
-  if (rc != 0) throw IoError("cannot start " + argv[0] + ": " + std::strerror(rc));
-  return pid;
-}
-
-}  // namespace
 
 int RunLauncher(const LaunchOptions& o) {
   RequireRange("--actors", o.actors, 1, 256);
@@ -89,12 +58,12 @@ int RunLauncher(const LaunchOptions& o) {
   // (libgomp's default) burn the CPU the other processes need; waiting threads sleep instead.
   // libgomp reads this when a process starts, so it is set for the children here.
   setenv("OMP_WAIT_POLICY", "PASSIVE", /*overwrite=*/0);
-  const pid_t learner = Spawn({learner_bin, "--config", config_path, "--runs-dir", o.runs_dir, "--checkpoint-every",
+  const pid_t learner = SpawnLogged({learner_bin, "--config", config_path, "--runs-dir", o.runs_dir, "--checkpoint-every",
                                std::to_string(o.checkpoint_every)},
                               run_dir + "/logs/learner.log");
   std::map<int, pid_t> actors;  // actor id -> pid
   auto start_actor = [&](int id) {
-    actors[id] = Spawn({actor_bin, "--run", cfg.run_id(), "--actor-id", std::to_string(id), "--envs",
+    actors[id] = SpawnLogged({actor_bin, "--run", cfg.run_id(), "--actor-id", std::to_string(id), "--envs",
                         std::to_string(o.envs_per_actor), "--domain", domain, "--profile", cfg.transport().profile(),
                         "--nice", std::to_string(o.actor_nice)},
                        run_dir + "/logs/actor-" + std::to_string(id) + ".log");

@@ -47,20 +47,6 @@ inline EpisodeSummary FakeEpisode(uint32_t actor, uint32_t env, uint64_t id, flo
   return s;
 }
 
-// A fresh folder under the system's temporary folder, removed when the test ends.
-struct TempDir {
-  std::filesystem::path path;
-  explicit TempDir(const std::string& name)
-      : path(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()))) {
-    std::filesystem::remove_all(path);
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-};
-
 // Every file in dir whose name ends with suffix, sorted.
 inline std::vector<std::string> FilesEndingWith(const std::filesystem::path& dir, const std::string& suffix) {
   std::vector<std::string> out;

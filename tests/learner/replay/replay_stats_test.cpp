@@ -11,6 +11,8 @@
 #include "learner/replay/replay_render.h"
 #include "learner/replay/rollout_files.h"
 #include "learner/replay/rollout_store.h"
+#include "tests/common/io/temp_dir.h"
+#include "tests/integration/process.h"
 #include "tests/learner/replay/fake_rollouts.h"
 
 namespace qs {
@@ -22,16 +24,7 @@ using testing::FakeEpisode;
 using testing::FilesEndingWith;
 using testing::TempDir;
 
-// Runs a shell command, returns its exit status and stdout + stderr.
-int Shell(const std::string& cmd, std::string* out) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  char buf[4096];
-  out->clear();
-  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out->append(buf, n);
-  const int st = pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
+using testing::Shell;
 
 // One finished file: config, chunks of actors 0 and 1 at versions 4..6, two episodes.
 std::string WriteRun(const fs::path& dir) {
@@ -54,9 +47,10 @@ std::vector<uint64_t> RecordOffsets(const std::string& path) {
 }
 
 TEST(ReplayStatsTest, CountsChunksStepsVersionsActorsAndEpisodes) {
-  TempDir tmp("qs_stats_counts");
-  WriteRun(tmp.path / "rollouts");
-  const RolloutStats st = ComputeRolloutStats(ListRolloutFiles({(tmp.path / "rollouts").string()}));
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
+  WriteRun(tmp / "rollouts");
+  const RolloutStats st = ComputeRolloutStats(ListRolloutFiles({(tmp / "rollouts").string()}));
   EXPECT_EQ(st.chunks, 6u);
   EXPECT_EQ(st.steps, 24u);
   EXPECT_EQ(st.episodes, 2u);
@@ -77,13 +71,14 @@ TEST(ReplayStatsTest, CountsChunksStepsVersionsActorsAndEpisodes) {
   EXPECT_TRUE(st.episode_list[0].has_summary);
   EXPECT_FALSE(st.episode_list[1].has_summary);
   // The same file twice: every chunk key is a duplicate the second time.
-  const auto file = ListRolloutFiles({(tmp.path / "rollouts").string()}).at(0);
+  const auto file = ListRolloutFiles({(tmp / "rollouts").string()}).at(0);
   EXPECT_EQ(ComputeRolloutStats({file, file}).duplicate_chunks, 6u);
 }
 
 TEST(ReplayStatsTest, ADamagedFileReportsEachCorruptRecordWithItsOffsetAndReadsTheRest) {
-  TempDir tmp("qs_stats_damage");
-  const std::string path = WriteRun(tmp.path / "rollouts");
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
+  const std::string path = WriteRun(tmp / "rollouts");
   const auto offsets = RecordOffsets(path);  // config, 6 chunks, 2 episodes
   ASSERT_EQ(offsets.size(), 9u);
   const uint64_t size = fs::file_size(path);
@@ -118,17 +113,19 @@ TEST(ReplayStatsTest, ADamagedFileReportsEachCorruptRecordWithItsOffsetAndReadsT
 }
 
 TEST(ReplayStatsTest, AnUnfinishedFileIsReadAndReportedAsUnfinished) {
-  TempDir tmp("qs_stats_unfinished");
-  const std::string path = WriteRun(tmp.path / "rollouts");
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
+  const std::string path = WriteRun(tmp / "rollouts");
   fs::rename(path, path + ".tmp");
   std::string out;
-  ASSERT_EQ(Shell(std::string(QS_REPLAY_BIN) + " stats --json " + (tmp.path / "rollouts").string(), &out), 0) << out;
+  ASSERT_EQ(Shell(std::string(QS_REPLAY_BIN) + " stats --json " + (tmp / "rollouts").string(), &out), 0) << out;
   EXPECT_NE(out.find("\"unfinished_files\": [\"" + path + ".tmp\"]"), std::string::npos) << out;
   EXPECT_NE(out.find("\"chunks\": 6,"), std::string::npos) << out;
 }
 
 TEST(ReplayStatsTest, BadCommandLinesAreOneLineErrorsNamingTheProblem) {
-  TempDir tmp("qs_replay_cli");
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
   const std::string bin = QS_REPLAY_BIN;
   struct Case {
     std::string args, expect;
@@ -136,10 +133,10 @@ TEST(ReplayStatsTest, BadCommandLinesAreOneLineErrorsNamingTheProblem) {
       {"", "give a command"},
       {"frobnicate", "'frobnicate': unknown command"},
       {"stats", "give one or more rollout files or folders"},
-      {"stats " + (tmp.path / "missing").string(), "missing: no such file or folder"},
-      {"stats " + tmp.path.string(), "no rollout files"},
+      {"stats " + (tmp / "missing").string(), "missing: no such file or folder"},
+      {"stats " + tmp.string(), "no rollout files"},
       {"stats --bogus x", "--bogus: unknown flag"},
-      {"publish " + tmp.path.string(), "--run: required"},
+      {"publish " + tmp.string(), "--run: required"},
       {"publish x --run 'a b'", "--run"},
       {"render x --episode 1/2 --out v.mp4", "--episode = '1/2': expected ACTOR/ENV/EPISODE"},
       {"render x --episode 0/0/0", "--out: required"},

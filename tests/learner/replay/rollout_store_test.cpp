@@ -19,6 +19,7 @@
 #include "common/error.h"
 #include "learner/replay/replay_stats.h"
 #include "learner/replay/rollout_files.h"
+#include "tests/common/io/temp_dir.h"
 #include "tests/learner/replay/fake_rollouts.h"
 
 namespace qs {
@@ -50,8 +51,9 @@ std::vector<RolloutRecord> ReadAll(const std::vector<std::string>& files, std::v
 }
 
 TEST(RolloutStoreTest, RotatesBySizeAndFinishesEachFileByRename) {
-  TempDir tmp("qs_store_rotate");
-  const std::string dir = (tmp.path / "rollouts").string();
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
+  const std::string dir = (tmp / "rollouts").string();
   RolloutStore store({dir, 250 * 1024, "learner", TestRun()});
   std::vector<RolloutChunk> written;
   for (uint64_t i = 0; i < 10; ++i) {
@@ -107,8 +109,9 @@ TEST(RolloutStoreTest, RotatesBySizeAndFinishesEachFileByRename) {
 }
 
 TEST(RolloutStoreTest, ARecordHoldsTheChunkAsItsOwnSerialisation) {
-  TempDir tmp("qs_store_bytes");
-  const std::string dir = (tmp.path / "r").string();
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
+  const std::string dir = (tmp / "r").string();
   const RolloutChunk chunk = FakeChunk(2, 1, 7, 9, 1000);
   {
     RolloutStore store({dir, 1 << 20, "learner", TestRun()});
@@ -133,8 +136,9 @@ TEST(RolloutStoreTest, ARecordHoldsTheChunkAsItsOwnSerialisation) {
 // A child process records, then dies by SIGKILL: what it leaves is an unfinished file with every
 // chunk it had added, and nothing under a final name.
 TEST(RolloutStoreTest, ASigkilledWriterLeavesAnUnfinishedFileWithEveryChunkItAdded) {
-  TempDir tmp("qs_store_kill");
-  const std::string dir = (tmp.path / "rollouts").string();
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
+  const std::string dir = (tmp / "rollouts").string();
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
@@ -165,8 +169,9 @@ TEST(RolloutStoreTest, ASigkilledWriterLeavesAnUnfinishedFileWithEveryChunkItAdd
 // Killed at a random moment while writing: the file reads back up to the last whole record,
 // which includes every chunk whose AddChunk had returned; any damage is a torn tail.
 TEST(RolloutStoreTest, KilledMidRecordTheFileReadsBackUpToTheLastWholeRecord) {
-  TempDir tmp("qs_store_tear");
-  const std::string dir = (tmp.path / "rollouts").string();
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
+  const std::string dir = (tmp / "rollouts").string();
   int acks[2];
   ASSERT_EQ(pipe(acks), 0);
   const pid_t child = fork();
@@ -225,10 +230,11 @@ struct LogCapture {
 };
 
 TEST(RolloutStoreTest, AnUnwritableFolderStopsRecordingOnceWithTheErrorAndNeverThrows) {
-  TempDir tmp("qs_store_unwritable");
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
   // A regular file where the folder should be: fails for root too (permissions would not).
-  { std::ofstream(tmp.path / "rollouts") << "not a folder"; }
-  const std::string dir = (tmp.path / "rollouts" / "inner").string();
+  { std::ofstream(tmp / "rollouts") << "not a folder"; }
+  const std::string dir = (tmp / "rollouts" / "inner").string();
   LogCapture log;
   RolloutStore store({dir, 1 << 20, "learner", TestRun()});
   EXPECT_TRUE(store.active());
@@ -263,8 +269,9 @@ TEST(RolloutStoreTest, RotateMbIsCheckedWithTheFieldName) {
 // (root, or a kernel that lets the user create one). The child reports what it saw on a pipe:
 // it has to check the files itself, since the tmpfs goes away with its namespace.
 TEST(RolloutStoreTest, DiskFullStopsRecordingAndKeepsTheFinishedFiles) {
-  TempDir tmp("qs_store_full");
-  const std::string mnt = (tmp.path / "small").string();
+  const TempDir tmp_dir;
+  const std::filesystem::path tmp(tmp_dir.path());
+  const std::string mnt = (tmp / "small").string();
   fs::create_directories(mnt);
   int out[2];
   ASSERT_EQ(pipe(out), 0);
