@@ -1,4 +1,4 @@
-// The policy's observation (thesis §3.2.1, DESIGN.md §3) and the action set (§3.2.2).
+// The policy's observation (thesis §3.2.1, docs/design.md §3) and the action set (§3.2.2).
 #pragma once
 
 #include <array>

@@ -113,7 +113,7 @@ class NetworkEval final : public EvalPolicy {
   ~NetworkEval() override { factory_->Return(std::move(net_)); }
 
   void Begin(const std::vector<SearchEnv*>& envs, const std::vector<uint64_t>&) override {
-    const int64_t k = static_cast<int64_t>(envs.size()), hidden = net_->config().lstm_hidden;
+    const int64_t k = static_cast<int64_t>(envs.size()), hidden = net_->config().state_size();
     h_.assign(k * hidden, 0.0f);
     c_.assign(k * hidden, 0.0f);
     start_.assign(k, 1);

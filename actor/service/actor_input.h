@@ -1,4 +1,4 @@
-// The actor's checks of what it reads from the network: qs/run and qs/weights (DESIGN.md §3
+// The actor's checks of what it reads from the network: qs/run and qs/weights (docs/design.md §3
 // "Bad input"). Anyone on the domain can publish in the run's partition, so a message is used
 // only if it comes from the learner (source "learner"), is for this run, and fits: a run config
 // must pass every range check (a huge network would otherwise be allocated), weights must match

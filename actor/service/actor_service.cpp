@@ -102,7 +102,7 @@ void ActorService::Run() {
   BatchedEnv envs(scenario, cfg.env(), opt_.envs, ActorSeedBase(cfg.seeds(), opt_.actor_id), opt_.threads - 1);
   RolloutCollector collector(&envs, &net, DeriveSeed(cfg.ppo().seed(), 0x1000 + opt_.actor_id));
   RolloutBatch batch;
-  batch.Allocate(opt_.envs, L, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.lstm_hidden);
+  batch.Allocate(opt_.envs, L, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.state_size());
   Writer<RolloutChunk> chunks(*participant_, kRolloutTopic, opt_.run_id, source, transport_);
   Writer<EpisodeSummary> episodes(*participant_, kEpisodeTopic, opt_.run_id, source, transport_);
   std::vector<uint64_t> chunk_index(opt_.envs, 0), episode_id(opt_.envs, 0);

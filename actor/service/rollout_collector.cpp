@@ -9,7 +9,7 @@ namespace qs {
 RolloutCollector::RolloutCollector(BatchedEnv* envs, nn::PolicyNet* net, uint64_t seed)
     : envs_(envs), net_(net), rng_(seed) {
   k_ = envs->size();
-  h_size_ = static_cast<int>(net->config().lstm_hidden);
+  h_size_ = static_cast<int>(net->config().state_size());
   s_ = static_cast<int>(net->config().image_size);
   v_ = static_cast<int>(net->config().action_vector_size);
   if (v_ != kActionVectorSize) throw std::invalid_argument("network action_vector_size does not match the env's 9");

@@ -1,4 +1,5 @@
-// GenerateWorld: scenario + seed -> World (DESIGN.md §3, thesis §4.3 and appendix B).
+// GenerateWorld: scenario + seed -> World (docs/design.md §3, docs/worlds.md; the thesis, §4.3 and
+// appendix B).
 //
 // Pure and deterministic: the same scenario and seed give the same World, byte for byte, on every
 // machine. What makes that hold: all randomness comes from qs::Rng (never std:: distributions or

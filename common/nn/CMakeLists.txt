@@ -1,4 +1,5 @@
-# Policy network: layers with forward/backward, PolicyNet, flat parameter store (DESIGN.md §3).
+# Policy network: layers with forward/backward, PolicyNet, flat parameter store (docs/network.md;
+# the contract: docs/design.md §3).
 target_sources(qs_common PRIVATE
   tensor.cpp
   gemm.cpp

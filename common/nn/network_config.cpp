@@ -15,6 +15,7 @@ void ValidateNetwork(const NetworkConfig& c) {
   RequireRange("network.action_features", c.action_features(), 1, 8192);
   RequireRange("network.lstm_hidden", c.lstm_hidden(), 1, 8192);
   RequireRange("network.head_hidden", c.head_hidden(), 1, 8192);
+  RequireRange("network.head_hidden_first", c.head_hidden_first(), 0, 8192);
   RequireRange("network.n_actions", c.n_actions(), 2, 1024);
   // Each width is bounded alone, but their products are not: a run config arriving over DDS
   // could otherwise make an actor allocate terabytes (4 bytes per parameter, grads as many).
@@ -28,10 +29,13 @@ int64_t CountParameters(const NetworkConfig& c) {
   const int64_t s1 = (c.image_size() - 8) / 4 + 1, s2 = (s1 - 4) / 2 + 1, s3 = s2 - 2;
   const int64_t c1 = c.conv1_channels(), c2 = c.conv2_channels(), c3 = c.conv3_channels();
   const int64_t F = c.encoder_features(), E = c.action_features(), V = c.action_vector_size();
-  const int64_t H = c.lstm_hidden(), Hh = c.head_hidden(), A = c.n_actions();
+  const int64_t H = c.lstm_hidden(), Hh = c.head_hidden(), P = c.head_hidden_first(), A = c.n_actions();
   const int64_t encoder = c1 * 64 + c1 + c2 * 16 * c1 + c2 + c3 * 9 * c2 + c3 + F * c3 * s3 * s3 + F;
-  return PolicyNetConfig::kImages * encoder + E * V + E + 4 * H * (PolicyNetConfig::kImages * F + E) + 4 * H * H +
-         8 * H + 2 * (Hh * H + Hh) + A * Hh + A + Hh + 1;
+  const int64_t lstm = 4 * H * (PolicyNetConfig::kImages * F + E) + 4 * H * H + 8 * H;
+  const int64_t head_in = P > 0 ? P : H;                              // what the head_hidden layer reads
+  const int64_t head_first = P > 0 ? 2 * (P * H + P) : 0;            // actor and critic
+  return PolicyNetConfig::kImages * encoder + E * V + E + lstm * (c.critic_lstm() ? 2 : 1) + head_first +
+         2 * (Hh * head_in + Hh) + A * Hh + A + Hh + 1;
 }
 
 PolicyNetConfig FromProto(const NetworkConfig& c) {
@@ -46,6 +50,8 @@ PolicyNetConfig FromProto(const NetworkConfig& c) {
   p.action_features = c.action_features();
   p.lstm_hidden = c.lstm_hidden();
   p.head_hidden = c.head_hidden();
+  p.head_hidden_first = c.head_hidden_first();
+  p.critic_lstm = c.critic_lstm();
   p.n_actions = c.n_actions();
   p.init_seed = c.init_seed();
   return p;

@@ -16,13 +16,18 @@ struct PolicyNetConfig {
   int64_t action_vector_size = 9; // V
   int64_t action_features = 64;   // E: action-vector embedding
   int64_t lstm_hidden = 256;      // H
-  int64_t head_hidden = 64;       // actor and critic hidden width
+  int64_t head_hidden = 64;       // actor and critic hidden width (the last hidden layer)
+  int64_t head_hidden_first = 0;  // P: a first hidden layer in each head before head_hidden, 0 none
+  bool critic_lstm = false;       // the critic has its own LSTM (state per env [h_actor, h_critic])
   int64_t n_actions = 6;          // A
   uint64_t init_seed = 1;
 
   static constexpr int kImages = 3;  // depth, local entropy map, global entropy map
   // LSTM input: three encodings and the action embedding (832 for the thesis network).
   int64_t concat_features() const { return kImages * encoder_features + action_features; }
+  // Width of the recurrent state an env carries between steps (h and c each): H, or 2H with a
+  // critic LSTM. Every h/c buffer outside the network (actors, chunks, batches) has this width.
+  int64_t state_size() const { return critic_lstm ? 2 * lstm_hidden : lstm_hidden; }
 };
 
 // Checks ranges (ConfigError naming the field), including that the image survives the three

@@ -51,6 +51,12 @@ EncoderShapes MakeEncoderShapes(const PolicyNetConfig& cfg) {
 
 }  // namespace
 
+template <typename T>
+struct PolicyNetT<T>::HeadOffsets {
+  int64_t w0, b0;  // the first hidden layer, only with cfg.head_hidden_first > 0
+  int64_t w1, b1, w2, b2;
+};
+
 // Offsets of every tensor in the parameter buffer (and in grads, Adam moments).
 template <typename T>
 struct PolicyNetT<T>::Offsets {
@@ -58,9 +64,10 @@ struct PolicyNetT<T>::Offsets {
     int64_t c1w, c1b, c2w, c2b, c3w, c3b, fcw, fcb;
   } enc[PolicyNetConfig::kImages];
   int64_t emb_w, emb_b;
-  int64_t lstm_wih, lstm_whh, lstm_bih, lstm_bhh;
-  int64_t actor_w1, actor_b1, actor_w2, actor_b2;
-  int64_t critic_w1, critic_b1, critic_w2, critic_b2;
+  struct Lstm {
+    int64_t wih, whh, bih, bhh;
+  } lstm, critic_lstm;  // critic_lstm only with cfg.critic_lstm
+  HeadOffsets actor, critic;
 };
 
 // Activations of the last forward (N = rows it was sized for) and, for the training workspace,
@@ -75,24 +82,32 @@ struct PolicyNetT<T>::Workspace {
   AlignedVector<T> emb;                             // [N, E] post-ReLU
   AlignedVector<T> x;                               // [N, 3F + E] LSTM input
   AlignedVector<T> gates, hp, cp, c, h;             // [N, 4H], [N, H] x 4 (LstmCache)
+  // The critic's LSTM (cfg.critic_lstm): its cache, and the halves of the state entering step 0.
+  AlignedVector<T> cgates, chp, ccp, cc, ch;        // [N, 4H], [N, H] x 4
+  AlignedVector<T> h0a, c0a, h0c, c0c;              // [B, H] x 4
+  AlignedVector<T> final_h, final_c;                // [B, 2H] the state after the last step
+  AlignedVector<T> actor_first, critic_first;       // [N, P] post-ReLU (cfg.head_hidden_first)
   AlignedVector<T> actor_hidden, logits;            // [N, 64], [N, A]
   AlignedVector<T> critic_hidden, values;           // [N, 64], [N]
   // Backward only. Encoders are differentiated one after the other and share d_a*.
   AlignedVector<T> d_a1, d_a2, d_a3;                // [N, OH, OW, C] of one encoder
   AlignedVector<T> d_feat[PolicyNetConfig::kImages];// [N, F]
   AlignedVector<T> d_emb, dx, dh, dgates;           // [N, E], [N, 3F+E], [N, H], [N, 4H]
-  AlignedVector<T> d_hidden;                        // [N, 64] head scratch
+  AlignedVector<T> d_hidden, d_first, dh_critic;   // [N, 64], [N, P] head scratch; [N, H]
   // The state entering step 0 (the forward reads it there; the backward needs nothing of it).
   int64_t steps = 0, batch = 0;
 
   LstmCache<T> lstm() { return {gates.data(), hp.data(), cp.data(), c.data(), h.data()}; }
+  LstmCache<T> critic_lstm() { return {cgates.data(), chp.data(), ccp.data(), cc.data(), ch.data()}; }
 
   int64_t bytes() const {
     size_t n = 0;
     for (int k = 0; k < PolicyNetConfig::kImages; ++k)
       n += a1[k].capacity() + a2[k].capacity() + a3[k].capacity() + feat[k].capacity() + d_feat[k].capacity();
-    for (const auto* v : {&av, &emb, &x, &gates, &hp, &cp, &c, &h, &actor_hidden, &logits, &critic_hidden, &values,
-                          &d_a1, &d_a2, &d_a3, &d_emb, &dx, &dh, &dgates, &d_hidden})
+    for (const auto* v : {&av, &emb, &x, &gates, &hp, &cp, &c, &h, &cgates, &chp, &ccp, &cc, &ch, &h0a, &c0a, &h0c,
+                          &c0c, &final_h, &final_c, &actor_first, &critic_first, &actor_hidden, &logits,
+                          &critic_hidden, &values, &d_a1, &d_a2, &d_a3, &d_emb, &dx, &dh, &dgates, &d_hidden,
+                          &d_first, &dh_critic})
       n += v->capacity();
     return static_cast<int64_t>(n * sizeof(T));
   }
@@ -116,21 +131,31 @@ PolicyNetT<T>::PolicyNetT(const PolicyNetConfig& cfg)
     o.fcw = layout_.Add(p + ".fc.weight", {e.fc.out, e.fc.in});
     o.fcb = layout_.Add(p + ".fc.bias", {e.fc.out});
   }
-  const int64_t H = cfg.lstm_hidden, Hh = cfg.head_hidden;
+  const int64_t H = cfg.lstm_hidden, Hh = cfg.head_hidden, P = cfg.head_hidden_first;
   off_->emb_w = layout_.Add("action.fc.weight", {cfg.action_features, cfg.action_vector_size});
   off_->emb_b = layout_.Add("action.fc.bias", {cfg.action_features});
-  off_->lstm_wih = layout_.Add("lstm.weight_ih", {4 * H, cfg.concat_features()});
-  off_->lstm_whh = layout_.Add("lstm.weight_hh", {4 * H, H});
-  off_->lstm_bih = layout_.Add("lstm.bias_ih", {4 * H});
-  off_->lstm_bhh = layout_.Add("lstm.bias_hh", {4 * H});
-  off_->actor_w1 = layout_.Add("actor.fc1.weight", {Hh, H});
-  off_->actor_b1 = layout_.Add("actor.fc1.bias", {Hh});
-  off_->actor_w2 = layout_.Add("actor.out.weight", {cfg.n_actions, Hh});
-  off_->actor_b2 = layout_.Add("actor.out.bias", {cfg.n_actions});
-  off_->critic_w1 = layout_.Add("critic.fc1.weight", {Hh, H});
-  off_->critic_b1 = layout_.Add("critic.fc1.bias", {Hh});
-  off_->critic_w2 = layout_.Add("critic.out.weight", {1, Hh});
-  off_->critic_b2 = layout_.Add("critic.out.bias", {1});
+  auto add_lstm = [&](const std::string& p, typename Offsets::Lstm& o) {
+    o.wih = layout_.Add(p + ".weight_ih", {4 * H, cfg.concat_features()});
+    o.whh = layout_.Add(p + ".weight_hh", {4 * H, H});
+    o.bih = layout_.Add(p + ".bias_ih", {4 * H});
+    o.bhh = layout_.Add(p + ".bias_hh", {4 * H});
+  };
+  add_lstm("lstm", off_->lstm);
+  if (cfg.critic_lstm) add_lstm("critic_lstm", off_->critic_lstm);
+  // Without a first layer the tensors and their order are those of the original network, so its
+  // layout hash and initial values are unchanged.
+  auto add_head = [&](const std::string& p, int64_t out, HeadOffsets& o) {
+    if (P > 0) {
+      o.w0 = layout_.Add(p + ".fc0.weight", {P, H});
+      o.b0 = layout_.Add(p + ".fc0.bias", {P});
+    }
+    o.w1 = layout_.Add(p + ".fc1.weight", {Hh, P > 0 ? P : H});
+    o.b1 = layout_.Add(p + ".fc1.bias", {Hh});
+    o.w2 = layout_.Add(p + ".out.weight", {out, Hh});
+    o.b2 = layout_.Add(p + ".out.bias", {out});
+  };
+  add_head("actor", cfg.n_actions, off_->actor);
+  add_head("critic", 1, off_->critic);
   params_.assign(static_cast<size_t>(layout_.size()), T(0));
   grads_.assign(static_cast<size_t>(layout_.size()), T(0));
   Initialize(cfg.init_seed);
@@ -157,7 +182,7 @@ void PolicyNetT<T>::Initialize(uint64_t seed) {
     double gain = std::sqrt(2.0);
     if (t.name == "actor.out.weight") gain = 0.01;
     else if (t.name == "critic.out.weight") gain = 1.0;
-    else if (t.name.rfind("lstm.", 0) == 0) gain = 1.0;
+    else if (t.name.rfind("lstm.", 0) == 0 || t.name.rfind("critic_lstm.", 0) == 0) gain = 1.0;
     Rng rng(DeriveSeed(seed, i));
     OrthogonalInit(p, t.shape[0], t.size() / t.shape[0], gain, rng);
   }
@@ -217,22 +242,93 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
   Reserve(ws.cp, N * H);
   Reserve(ws.c, N * H);
   Reserve(ws.h, N * H);
-  LstmForward<T>({X, H}, steps, batch, x, starts, h0, c0, P + off_->lstm_wih, P + off_->lstm_whh,
-                 P + off_->lstm_bih, P + off_->lstm_bhh, ws.lstm());
+  const T *h0a = h0, *c0a = c0, *h0c = nullptr, *c0c = nullptr;
+  if (cfg.critic_lstm) {
+    // The state is [h_actor, h_critic] per env: split it into the two LSTMs' [B, H] inputs.
+    T* ha = Reserve(ws.h0a, batch * H);
+    T* ca = Reserve(ws.c0a, batch * H);
+    T* hc = Reserve(ws.h0c, batch * H);
+    T* cc = Reserve(ws.c0c, batch * H);
+    for (int64_t b = 0; b < batch; ++b) {
+      std::copy(h0 + b * 2 * H, h0 + b * 2 * H + H, ha + b * H);
+      std::copy(h0 + b * 2 * H + H, h0 + (b + 1) * 2 * H, hc + b * H);
+      std::copy(c0 + b * 2 * H, c0 + b * 2 * H + H, ca + b * H);
+      std::copy(c0 + b * 2 * H + H, c0 + (b + 1) * 2 * H, cc + b * H);
+    }
+    h0a = ha, c0a = ca, h0c = hc, c0c = cc;
+  }
+  LstmForward<T>({X, H}, steps, batch, x, starts, h0a, c0a, P + off_->lstm.wih, P + off_->lstm.whh,
+                 P + off_->lstm.bih, P + off_->lstm.bhh, ws.lstm());
+  const T* critic_in = ws.h.data();
+  if (cfg.critic_lstm) {
+    Reserve(ws.cgates, N * 4 * H);
+    Reserve(ws.chp, N * H);
+    Reserve(ws.ccp, N * H);
+    Reserve(ws.cc, N * H);
+    Reserve(ws.ch, N * H);
+    const auto& o = off_->critic_lstm;
+    LstmForward<T>({X, H}, steps, batch, x, starts, h0c, c0c, P + o.wih, P + o.whh, P + o.bih, P + o.bhh,
+                   ws.critic_lstm());
+    critic_in = ws.ch.data();
+    // The final state, [h_actor, h_critic] per env, from the last step's rows of both LSTMs.
+    T* fh = Reserve(ws.final_h, batch * 2 * H);
+    T* fc = Reserve(ws.final_c, batch * 2 * H);
+    const int64_t last = (steps - 1) * batch * H;
+    for (int64_t b = 0; b < batch; ++b) {
+      std::copy(ws.h.data() + last + b * H, ws.h.data() + last + (b + 1) * H, fh + b * 2 * H);
+      std::copy(ws.ch.data() + last + b * H, ws.ch.data() + last + (b + 1) * H, fh + b * 2 * H + H);
+      std::copy(ws.c.data() + last + b * H, ws.c.data() + last + (b + 1) * H, fc + b * 2 * H);
+      std::copy(ws.cc.data() + last + b * H, ws.cc.data() + last + (b + 1) * H, fc + b * 2 * H + H);
+    }
+  }
+  HeadForward(off_->actor, A, N, ws.h.data(), Reserve(ws.actor_first, N * cfg.head_hidden_first),
+              Reserve(ws.actor_hidden, N * Hh), Reserve(ws.logits, N * A));
+  HeadForward(off_->critic, 1, N, critic_in, Reserve(ws.critic_first, N * cfg.head_hidden_first),
+              Reserve(ws.critic_hidden, N * Hh), Reserve(ws.values, N));
+}
 
-  MlpHeadForward<T>({H, Hh, A}, N, ws.h.data(), P + off_->actor_w1, P + off_->actor_b1, P + off_->actor_w2,
-                    P + off_->actor_b2, Reserve(ws.actor_hidden, N * Hh), Reserve(ws.logits, N * A));
-  MlpHeadForward<T>({H, Hh, 1}, N, ws.h.data(), P + off_->critic_w1, P + off_->critic_b1, P + off_->critic_w2,
-                    P + off_->critic_b2, Reserve(ws.critic_hidden, N * Hh), Reserve(ws.values, N));
+template <typename T>
+void PolicyNetT<T>::HeadForward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, T* first,
+                                T* hidden, T* y) const {
+  const int64_t H = cfg_.lstm_hidden, Hh = cfg_.head_hidden, Pw = cfg_.head_hidden_first;
+  const T* P = params_.data();
+  if (Pw > 0) {
+    LinearForward<T>({H, Pw}, n, x, P + o.w0, P + o.b0, first);
+    ReluForward<T>(n * Pw, first);
+    x = first;
+  }
+  MlpHeadForward<T>({Pw > 0 ? Pw : H, Hh, out}, n, x, P + o.w1, P + o.b1, P + o.w2, P + o.b2, hidden, y);
+}
+
+template <typename T>
+void PolicyNetT<T>::HeadBackward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, const T* first,
+                                 const T* hidden, const T* dy, Workspace& ws, T* dx) {
+  const int64_t H = cfg_.lstm_hidden, Hh = cfg_.head_hidden, Pw = cfg_.head_hidden_first;
+  const T* P = params_.data();
+  T* G = grads_.data();
+  T* d_hidden = Reserve(ws.d_hidden, n * Hh);
+  if (Pw == 0) {
+    MlpHeadBackward<T>({H, Hh, out}, n, x, P + o.w1, P + o.w2, hidden, dy, d_hidden, dx, G + o.w1, G + o.b1,
+                       G + o.w2, G + o.b2);
+    return;
+  }
+  T* d_first = Reserve(ws.d_first, n * Pw);
+  std::fill(d_first, d_first + n * Pw, T(0));
+  MlpHeadBackward<T>({Pw, Hh, out}, n, first, P + o.w1, P + o.w2, hidden, dy, d_hidden, d_first, G + o.w1, G + o.b1,
+                     G + o.w2, G + o.b2);
+  ReluBackward<T>(n * Pw, first, d_first);
+  LinearBackward<T>({H, Pw}, n, x, P + o.w0, d_first, dx, G + o.w0, G + o.b0);
 }
 
 template <typename T>
 void PolicyNetT<T>::Act(const ActInput& in, const ActOutput& out, ActMode mode, Rng* rng) {
   Workspace& ws = *act_ws_;
-  const int64_t K = in.k, H = cfg_.lstm_hidden, A = cfg_.n_actions;
+  const int64_t K = in.k, S = cfg_.state_size(), A = cfg_.n_actions;
   Forward(in.obs, in.episode_start, in.h, in.c, 1, K, ws);
-  std::copy(ws.h.data(), ws.h.data() + K * H, out.h);
-  std::copy(ws.c.data(), ws.c.data() + K * H, out.c);
+  const T* h = cfg_.critic_lstm ? ws.final_h.data() : ws.h.data();
+  const T* c = cfg_.critic_lstm ? ws.final_c.data() : ws.c.data();
+  std::copy(h, h + K * S, out.h);
+  std::copy(c, c + K * S, out.c);
   std::vector<T> logp_all(static_cast<size_t>(K * A));  // [K, A]
   LogSoftmax<T>(K, A, ws.logits.data(), logp_all.data());
   for (int64_t i = 0; i < K; ++i) {
@@ -262,10 +358,12 @@ const T* PolicyNetT<T>::values() const {
 }
 template <typename T>
 const T* PolicyNetT<T>::final_h() const {
+  if (cfg_.critic_lstm) return train_ws_->final_h.data();
   return train_ws_->h.data() + (train_ws_->steps - 1) * train_ws_->batch * cfg_.lstm_hidden;
 }
 template <typename T>
 const T* PolicyNetT<T>::final_c() const {
+  if (cfg_.critic_lstm) return train_ws_->final_c.data();
   return train_ws_->c.data() + (train_ws_->steps - 1) * train_ws_->batch * cfg_.lstm_hidden;
 }
 
@@ -286,23 +384,29 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
     return p;
   };
 
-  // Heads (in reverse of the forward: critic, then actor), both into dh.
+  // Heads (in reverse of the forward: critic, then actor). The critic's goes into its own LSTM's
+  // output gradient when it has one, else into the shared dh.
   T* dh = zeroed(ws.dh, N * H);
-  T* d_hidden = Reserve(ws.d_hidden, N * Hh);
+  T* dh_critic = cfg.critic_lstm ? zeroed(ws.dh_critic, N * H) : dh;
+  const T* critic_in = cfg.critic_lstm ? ws.ch.data() : ws.h.data();
   if (dvalues)
-    MlpHeadBackward<T>({H, Hh, 1}, N, ws.h.data(), P + off_->critic_w1, P + off_->critic_w2, ws.critic_hidden.data(),
-                       dvalues, d_hidden, dh, G + off_->critic_w1, G + off_->critic_b1, G + off_->critic_w2,
-                       G + off_->critic_b2);
+    HeadBackward(off_->critic, 1, N, critic_in, ws.critic_first.data(), ws.critic_hidden.data(), dvalues, ws,
+                 dh_critic);
   if (dlogits)
-    MlpHeadBackward<T>({H, Hh, A}, N, ws.h.data(), P + off_->actor_w1, P + off_->actor_w2, ws.actor_hidden.data(),
-                       dlogits, d_hidden, dh, G + off_->actor_w1, G + off_->actor_b1, G + off_->actor_w2,
-                       G + off_->actor_b2);
+    HeadBackward(off_->actor, A, N, ws.h.data(), ws.actor_first.data(), ws.actor_hidden.data(), dlogits, ws, dh);
 
-  // LSTM, into the concatenated input.
+  // LSTMs (critic, then actor), both into the concatenated input.
   T* dx = zeroed(ws.dx, N * X);
-  LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + off_->lstm_wih, P + off_->lstm_whh,
-                  ws.lstm(), dh, Reserve(ws.dgates, N * 4 * H), dx, G + off_->lstm_wih, G + off_->lstm_whh,
-                  G + off_->lstm_bih, G + off_->lstm_bhh, nullptr, nullptr);
+  T* dgates = Reserve(ws.dgates, N * 4 * H);
+  if (cfg.critic_lstm) {
+    const auto& o = off_->critic_lstm;
+    LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + o.wih, P + o.whh,
+                    ws.critic_lstm(), dh_critic, dgates, dx, G + o.wih, G + o.whh, G + o.bih, G + o.bhh, nullptr,
+                    nullptr);
+  }
+  const auto& lo = off_->lstm;
+  LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + lo.wih, P + lo.whh, ws.lstm(), dh,
+                  dgates, dx, G + lo.wih, G + lo.whh, G + lo.bih, G + lo.bhh, nullptr, nullptr);
 
   // Split.
   T* d_feat[PolicyNetConfig::kImages];

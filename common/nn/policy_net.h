@@ -6,6 +6,9 @@
 //   action vector [V] ─ FC ─ReLU─────────────────────────────────────────────────────── [E] ┘ [3F+E]
 //   ─ LSTM [H] ─┬─ actor:  FC [64] ─ReLU─ FC [A]  -> logits (categorical policy)
 //               └─ critic: FC [64] ─ReLU─ FC [1]  -> value
+// Two options (NetworkConfig): head_hidden_first P puts a FC [P] ─ReLU─ before each head's FC [64],
+// and critic_lstm gives the critic an LSTM [H] of its own on the same concat, in which case the
+// recurrent state of an env (every h and c below) is [h_actor, h_critic]: state_size() = 2H.
 // With the thesis widths (S 84, convs 32/64/64, F 256, E 64, H 256, A 6) the concat is 832 wide
 // and there are 3,774,887 parameters, all in one contiguous buffer described by layout()
 // (names and shapes in docs/network.md); grads() has the same layout.
@@ -74,13 +77,13 @@ class PolicyNetT {
   struct ActInput {
     ObsView obs;                             // K observations
     const uint8_t* episode_start = nullptr;  // [K]: nonzero zeroes that env's state first
-    const T* h = nullptr;                    // [K, H] state entering this step
-    const T* c = nullptr;                    // [K, H]
+    const T* h = nullptr;                    // [K, S] state entering this step, S = state_size()
+    const T* c = nullptr;                    // [K, S]
     int64_t k = 0;
   };
   struct ActOutput {
-    T* h = nullptr;             // [K, H] state after this step (may alias ActInput::h)
-    T* c = nullptr;             // [K, H] (may alias ActInput::c)
+    T* h = nullptr;             // [K, S] state after this step (may alias ActInput::h)
+    T* c = nullptr;             // [K, S] (may alias ActInput::c)
     int32_t* action = nullptr;  // [K]
     float* logp = nullptr;      // [K] log-probability of the chosen action
     float* value = nullptr;     // [K]
@@ -92,8 +95,8 @@ class PolicyNetT {
   struct SequenceInput {
     ObsView obs;                             // N = steps * batch samples, time-major: row t * batch + b
     const uint8_t* episode_start = nullptr;  // [N]
-    const T* h0 = nullptr;                   // [batch, H] state entering step 0 of each sequence
-    const T* c0 = nullptr;                   // [batch, H]
+    const T* h0 = nullptr;                   // [batch, S] state entering step 0 of each sequence
+    const T* c0 = nullptr;                   // [batch, S]
     int64_t steps = 0;                       // T
     int64_t batch = 0;                       // B
   };
@@ -101,8 +104,8 @@ class PolicyNetT {
   void Evaluate(const SequenceInput& in);
   const T* logits() const;   // [N, A] from the last Evaluate
   const T* values() const;   // [N]
-  const T* final_h() const;  // [B, H] state after the last step
-  const T* final_c() const;  // [B, H]
+  const T* final_h() const;  // [B, S] state after the last step
+  const T* final_c() const;  // [B, S]
 
   // dlogits [N, A], dvalues [N] (either may be null): gradients of the loss with respect to the
   // last Evaluate's outputs. Accumulates into grads().
@@ -113,9 +116,15 @@ class PolicyNetT {
 
  private:
   struct Offsets;
+  struct HeadOffsets;
   struct Workspace;
   void Forward(const ObsView& obs, const uint8_t* starts, const T* h0, const T* c0, int64_t steps, int64_t batch,
                Workspace& ws);
+  // One head: [first layer] -> hidden -> out over x [n, H]; the backward accumulates into dx.
+  void HeadForward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, T* first, T* hidden,
+                   T* y) const;
+  void HeadBackward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, const T* first,
+                    const T* hidden, const T* dy, Workspace& ws, T* dx);
 
   PolicyNetConfig cfg_;
   ParamLayout layout_;

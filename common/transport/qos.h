@@ -1,5 +1,5 @@
 // QoS profiles of the quadsearch topics, set explicitly on both ends (Cyclone's reader defaults
-// are best-effort keep-last 1, which would lose chunks silently: DESIGN.md §5).
+// are best-effort keep-last 1, which would lose chunks silently: docs/design.md §5).
 //
 // One profile serves a topic's writers and readers alike: each side uses the policies that apply
 // to it (history and resource limits bound a reader's cache and a writer's queue of

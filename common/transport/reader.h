@@ -8,9 +8,9 @@
 //     case WaitResult::kShutdown: return;       // Participant::RequestShutdown
 //   }
 //
-// Bad input never throws (DESIGN.md §3): an empty payload or one that does not parse as Msg is
-// dropped and counted (counters().empty / .unparsable); sequence gaps per source are counted as
-// lost. Checks of content (run, layout, shapes, finite values) are the consumer's.
+// Bad input never throws (docs/design.md §3 "Bad input"): an empty payload or one that does not
+// parse as Msg is dropped and counted (counters().empty / .unparsable); sequence gaps per source
+// are counted as lost. Checks of content (run, layout, shapes, finite values) are the consumer's.
 // Thread-safety: one thread takes; counters() may be read from any thread.
 #pragma once
 

@@ -1,6 +1,7 @@
-// The quadsearch topics (DESIGN.md §1): one Cyclone DDS topic per kind of message, every one of
-// type qs::Envelope (proto/envelope.idl) carrying a serialised protobuf. A Topic<Msg> binds the
-// name to the message type, so Writer<Msg> / Reader<Msg> cannot be opened on the wrong topic.
+// The quadsearch topics (docs/design.md §1, docs/transport.md): one Cyclone DDS topic per kind of
+// message, every one of type qs::Envelope (proto/envelope.idl) carrying a serialised protobuf. A
+// Topic<Msg> binds the name to the message type, so Writer<Msg> / Reader<Msg> cannot be opened on
+// the wrong topic.
 //
 //   topic        message           QoS (qos.h)                             writers
 //   qs/run       RunConfig         reliable, transient-local, keep-last 1  learner

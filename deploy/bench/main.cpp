@@ -1,4 +1,4 @@
-// qs-bench <what> [options]: micro- and macro-benchmarks, JSON lines on stdout (DESIGN.md §6).
+// qs-bench <what> [options]: micro- and macro-benchmarks, JSON lines on stdout (docs/design.md §6).
 #include <cstdio>
 #include <cstring>
 #include <exception>

@@ -1,4 +1,4 @@
-// qs-bench output: one JSON object per line (DESIGN.md §6), and the statistics used for it.
+// qs-bench output: one JSON object per line (docs/design.md §6), and the statistics used for it.
 //
 //   {"bench": "env", "metric": "step_per_s_per_core", "value": 2100.5, "unit": "steps/s",
 //    "baseline": "render_frames_per_s_per_core", "ratio": 0.91, "reps": 5}

@@ -128,7 +128,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
     }
   }
   {
-    const int64_t S = net_cfg.image_size, V = net_cfg.action_vector_size, H = net_cfg.lstm_hidden;
+    const int64_t S = net_cfg.image_size, V = net_cfg.action_vector_size, H = net_cfg.state_size();
     std::vector<uint8_t> obs(envs * 3 * S * S), starts(envs, 0);
     for (auto& v : obs) v = static_cast<uint8_t>(rng.NextU64());
     std::vector<float> av(envs * V, 0.5f), h(envs * H, 0.0f), c(envs * H, 0.0f), logp(envs), value(envs);
@@ -147,7 +147,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
     RolloutCollector collector(&benv, &act_net, 11);
     RolloutBatch batch;
     batch.Allocate(envs, ppo.seq_len(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
-                   net_cfg.lstm_hidden);
+                   net_cfg.state_size());
     std::vector<EpisodeRecord> finished;
     for (int r = 0; r < reps; ++r) {
       const double t0 = NowSeconds();
@@ -168,7 +168,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
     PpoUpdater updater(ppo, &net);
     RolloutBatch batch;
     batch.Allocate(ppo.n_envs(), ppo.n_steps(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
-                   net_cfg.lstm_hidden);
+                   net_cfg.state_size());
     FillRandomBatch(&batch, rng);
     for (int r = 0; r < reps; ++r) {
       const UpdateStats s = updater.Update(batch);

@@ -1,4 +1,4 @@
-// qs-bench transport: RolloutChunk throughput over loopback DDS, beside ddsperf (DESIGN.md §6).
+// qs-bench transport: RolloutChunk throughput over loopback DDS beside ddsperf (docs/design.md §6).
 //
 //   qs-bench transport [--size BYTES] [--seconds S] [--reps N] [--profile P] [--domain D]
 //

@@ -76,7 +76,7 @@ void RunInProcessTraining(const TrainerOptions& opt, const std::function<void(co
   RolloutCollector collector(&envs, &net, DeriveSeed(ppo.seed(), 0xac7));
   RolloutBatch batch;
   batch.Allocate(ppo.n_envs(), ppo.n_steps(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
-                 net_cfg.lstm_hidden);
+                 net_cfg.state_size());
   const std::string weights_path = opt.run_dir + "/checkpoints/weights.pb";
   const double start = Now();
   int64_t update = 0;

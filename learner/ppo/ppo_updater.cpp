@@ -71,7 +71,7 @@ UpdateStats PpoUpdater::Update(const RolloutBatch& batch) {
   if (err.empty() && batch.seq_len != cfg_.seq_len())
     err = "batch seq_len " + std::to_string(batch.seq_len) + " differs from ppo.seq_len " +
           std::to_string(cfg_.seq_len());
-  if (err.empty() && (batch.hidden != net_->config().lstm_hidden || batch.image_size != net_->config().image_size ||
+  if (err.empty() && (batch.hidden != net_->config().state_size() || batch.image_size != net_->config().image_size ||
                       batch.action_vector_size != net_->config().action_vector_size))
     err = "batch shape (hidden " + std::to_string(batch.hidden) + ", image " + std::to_string(batch.image_size) +
           ", action vector " + std::to_string(batch.action_vector_size) + ") does not fit the network";

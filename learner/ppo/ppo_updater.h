@@ -44,7 +44,7 @@ struct UpdateStats {
 
 class PpoUpdater {
  public:
-  // cfg is validated (ConfigError). net must outlive the updater and have lstm_hidden matching
+  // cfg is validated (ConfigError). net must outlive the updater and have state_size() matching
   // the batches it is given.
   PpoUpdater(const PpoConfig& cfg, nn::PolicyNet* net);
 

@@ -36,7 +36,7 @@ RecordResult RecordRollouts(const RecordOptions& opt, Participant* participant) 
   const int rotate_mb = opt.rotate_mb > 0 ? opt.rotate_mb : run.storage().rotate_mb();
   RolloutStore store({opt.out_dir, static_cast<uint64_t>(rotate_mb) << 20, "recorder", run});
   const nn::PolicyNetConfig net = nn::FromProto(run.network());
-  const ChunkShape shape{opt.run, run.ppo().seq_len(), net.image_size, net.action_vector_size, net.lstm_hidden, net.n_actions};
+  const ChunkShape shape{opt.run, run.ppo().seq_len(), net.image_size, net.action_vector_size, net.state_size(), net.n_actions};
   spdlog::info("recording run '{}' to {}", opt.run, opt.out_dir);
 
   std::vector<Received<RolloutChunk>> chunks;

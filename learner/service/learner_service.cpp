@@ -191,8 +191,8 @@ int64_t LearnerService::Run() {
   const int64_t L = ppo.seq_len();
   const int64_t rows = static_cast<int64_t>(ppo.n_envs()) * ppo.n_steps() / L;
   RolloutBatch batch;
-  batch.Allocate(rows, L, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.lstm_hidden);
-  const ChunkShape shape{run, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.lstm_hidden, net_cfg.n_actions};
+  batch.Allocate(rows, L, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.state_size());
+  const ChunkShape shape{run, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.state_size(), net_cfg.n_actions};
 
   TrainingMetrics metrics;
   DroppedChunks& dropped = *metrics.mutable_dropped();

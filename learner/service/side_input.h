@@ -1,4 +1,4 @@
-// The learner's checks of its side topics, qs/episode and qs/status (DESIGN.md §3 "Bad input").
+// The learner's checks of its side topics qs/episode and qs/status (docs/design.md §3 "Bad input").
 //
 // Episode summaries feed the metrics' episode statistics and heartbeats feed actors_alive, so a
 // summary or heartbeat of another run, or a summary with NaN in it, would corrupt what operators

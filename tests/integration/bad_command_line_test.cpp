@@ -1,6 +1,6 @@
 // Every binary, given a bad flag, value or config field, exits non-zero with ONE line on stderr
-// that names the flag or field (DESIGN.md §3 "Bad input"; common/cli.h RunMain). Real binaries,
-// each started as a user would; one that does not refuse within 30 s fails the test.
+// that names the flag or field (docs/design.md §3 "Bad input"; common/cli.h RunMain). Real
+// binaries, each started as a user would; one that does not refuse within 30 s fails the test.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <spawn.h>

@@ -1,12 +1,12 @@
 // Several "hosts" on one machine for the integration tests: Linux network namespaces (root only).
 //
 // Topology: a star. Each host namespace has one veth interface, eth0, at 198.18.0.<i+1>/24 (the
-// benchmarking range, DESIGN.md §5); its peer end sits in a fourth namespace, "<prefix>-sw",
-// enslaved to a bridge. A bridge rather than one veth pair per actor to the learner because it is
-// what a LAN looks like: every host has a single interface (which the multihost profile binds by
-// name) and reaches every other host on one subnet, so cutting one host's link leaves the others
-// untouched and needs no routes. No interface is created in the caller's namespace, so concurrent
-// test processes (names carry their pid) cannot collide.
+// benchmarking range 198.18.0.0/15, docs/design.md §5); its peer end sits in a fourth namespace,
+// "<prefix>-sw", enslaved to a bridge. A bridge rather than one veth pair per actor to the learner
+// because it is what a LAN looks like: every host has a single interface (which the multihost
+// profile binds by name) and reaches every other host on one subnet, so cutting one host's link
+// leaves the others untouched and needs no routes. No interface is created in the caller's
+// namespace, so concurrent test processes (names carry their pid) cannot collide.
 #pragma once
 
 #include <signal.h>

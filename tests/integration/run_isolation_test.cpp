@@ -1,7 +1,7 @@
 // Two runs on one DDS domain at once, over loopback: learner A with actor 3 and learner B with
 // actor 7, their networks initialised from different seeds. The run id is the DDS partition
-// (DESIGN.md §1), so nothing of one run reaches the other: neither learner counts a chunk of the
-// wrong run (dropped.wrong_run stays 0), each trains only on its own actor's chunks and counts
+// (docs/design.md §1), so nothing of one run reaches the other: neither learner counts a chunk of
+// the wrong run (dropped.wrong_run stays 0), each trains only on its own actor's chunks and counts
 // only it alive, and each actor acts only with its own learner's weights, told apart by content
 // (CRC-32C of the parameters, against the learner's initial network and its checkpoints).
 #include <google/protobuf/text_format.h>

@@ -35,6 +35,26 @@ PolicyNetConfig TinyConfig() {
   return c;
 }
 
+// The head and critic options (NetworkConfig.head_hidden_first, critic_lstm) on the tiny network.
+struct Variant {
+  const char* name;
+  int64_t head_hidden_first;
+  bool critic_lstm;
+};
+const Variant kVariants[] = {{"Shared", 0, false}, {"FirstHeadLayer", 3, false}, {"CriticLstm", 0, true},
+                             {"Both", 4, true}};
+
+PolicyNetConfig TinyConfig(const Variant& v) {
+  PolicyNetConfig c = TinyConfig();
+  c.head_hidden_first = v.head_hidden_first;
+  c.critic_lstm = v.critic_lstm;
+  return c;
+}
+
+class PolicyNetVariantTest : public ::testing::TestWithParam<Variant> {};
+INSTANTIATE_TEST_SUITE_P(Heads, PolicyNetVariantTest, ::testing::ValuesIn(kVariants),
+                         [](const ::testing::TestParamInfo<Variant>& i) { return std::string(i.param.name); });
+
 struct Inputs {
   int64_t steps, batch, n;
   std::vector<uint8_t> obs;    // [N, 3, S, S]
@@ -74,6 +94,24 @@ TEST(PolicyNetTest, ThesisLayout) {
   EXPECT_EQ(end, net.num_params());
 }
 
+// The thesis read as Stable-Baselines3 builds it (docs/network.md): heads 256-64, a critic LSTM.
+TEST(PolicyNetTest, ThesisReadingLayout) {
+  PolicyNetConfig cfg;
+  cfg.head_hidden_first = 256;
+  cfg.critic_lstm = true;
+  PolicyNet net(cfg);
+  const ParamLayout& l = net.layout();
+  EXPECT_EQ(l.Find("critic_lstm.weight_ih").shape, (Shape{1024, 832}));
+  EXPECT_EQ(l.Find("actor.fc0.weight").shape, (Shape{256, 256}));
+  EXPECT_EQ(l.Find("actor.fc1.weight").shape, (Shape{64, 256}));
+  EXPECT_EQ(l.Find("critic.fc0.weight").shape, (Shape{256, 256}));
+  EXPECT_EQ(cfg.state_size(), 512);
+  // + a second LSTM (1,116,160) + two 256x256 layers with biases (2 x 65,792).
+  EXPECT_EQ(net.num_params(), 3774887 + 1116160 + 2 * 65792);
+  // The shared network's tensors keep their names and order: its layout hash does not move.
+  EXPECT_NE(net.layout().Hash(), PolicyNet(PolicyNetConfig{}).layout().Hash());
+}
+
 // CountParameters (what ValidateNetwork bounds before anything is allocated) is the layout's size.
 TEST(PolicyNetTest, CountParametersMatchesTheLayoutAndHugeNetworksAreRefused) {
   NetworkConfig thesis;
@@ -89,6 +127,11 @@ TEST(PolicyNetTest, CountParametersMatchesTheLayoutAndHugeNetworksAreRefused) {
   small.set_head_hidden(5);
   small.set_n_actions(3);
   EXPECT_EQ(CountParameters(small), PolicyNet(FromProto(small)).num_params());
+  for (const Variant& v : kVariants) {
+    small.set_head_hidden_first(static_cast<int32_t>(v.head_hidden_first));
+    small.set_critic_lstm(v.critic_lstm);
+    EXPECT_EQ(CountParameters(small), PolicyNet(FromProto(small)).num_params()) << v.name;
+  }
   NetworkConfig huge;  // every width within its range; 10^11 parameters together
   huge.set_image_size(1024);
   huge.set_conv3_channels(1024);
@@ -144,14 +187,14 @@ TEST(PolicyNetTest, InitialisationIsDeterministicFromTheSeed) {
   EXPECT_TRUE(std::equal(a.params(), a.params() + a.num_params(), c.params()));
 }
 
-TEST(PolicyNetTest, ActStepByStepReproducesEvaluate) {
-  const PolicyNetConfig cfg = TinyConfig();
+TEST_P(PolicyNetVariantTest, ActStepByStepReproducesEvaluate) {
+  const PolicyNetConfig cfg = TinyConfig(GetParam());
   PolicyNet net(cfg);
   Rng rng(12);
   // Nonzero biases, so that a dropped bias would show.
   for (int64_t i = 0; i < net.num_params(); ++i) net.params()[i] += static_cast<float>(rng.Uniform(-0.05, 0.05));
   Inputs in(cfg, 5, 3, rng);
-  const int64_t H = cfg.lstm_hidden, A = cfg.n_actions, B = in.batch, S = cfg.image_size;
+  const int64_t H = cfg.state_size(), A = cfg.n_actions, B = in.batch, S = cfg.image_size;
   std::vector<float> h0(B * H), c0(B * H);
   for (auto& v : h0) v = static_cast<float>(rng.Uniform(-1, 1));
   for (auto& v : c0) v = static_cast<float>(rng.Uniform(-1, 1));
@@ -182,14 +225,14 @@ TEST(PolicyNetTest, ActStepByStepReproducesEvaluate) {
   }
 }
 
-TEST(PolicyNetTest, FloatAgreesWithDouble) {
-  const PolicyNetConfig cfg = TinyConfig();
+TEST_P(PolicyNetVariantTest, FloatAgreesWithDouble) {
+  const PolicyNetConfig cfg = TinyConfig(GetParam());
   PolicyNetT<float> f(cfg);
   PolicyNetT<double> d(cfg);
   for (int64_t i = 0; i < f.num_params(); ++i) d.params()[i] = f.params()[i];
   Rng rng(14);
   Inputs in(cfg, 3, 2, rng);
-  const int64_t H = cfg.lstm_hidden;
+  const int64_t H = cfg.state_size();
   std::vector<float> h0f(2 * H, 0.1f), c0f(2 * H, -0.2f);
   std::vector<double> h0d(h0f.begin(), h0f.end()), c0d(c0f.begin(), c0f.end());
   const ObsView obs = PackedObs(in.obs.data(), in.av.data(), cfg.image_size);
@@ -199,15 +242,15 @@ TEST(PolicyNetTest, FloatAgreesWithDouble) {
   for (int64_t i = 0; i < in.n; ++i) EXPECT_NEAR(f.values()[i], d.values()[i], 1e-5);
 }
 
-TEST(PolicyNetTest, WholeNetworkGradientMatchesFiniteDifferences) {
-  const PolicyNetConfig cfg = TinyConfig();
+TEST_P(PolicyNetVariantTest, WholeNetworkGradientMatchesFiniteDifferences) {
+  const PolicyNetConfig cfg = TinyConfig(GetParam());
   PolicyNetT<double> net(cfg);
   Rng rng(15);
   // Move the biases off zero and scale weights up a little, so that ReLUs are neither all dead
   // nor all alive and every tensor receives gradient.
   for (int64_t i = 0; i < net.num_params(); ++i) net.params()[i] = net.params()[i] * 1.5 + rng.Uniform(-0.1, 0.1);
   Inputs in(cfg, 3, 2, rng);
-  const int64_t H = cfg.lstm_hidden, A = cfg.n_actions;
+  const int64_t H = cfg.state_size(), A = cfg.n_actions;
   const auto h0 = RandomVector(in.batch * H, rng), c0 = RandomVector(in.batch * H, rng);
   const auto r_logits = RandomVector(in.n * A, rng), r_values = RandomVector(in.n, rng);
   const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), cfg.image_size),
