@@ -4,10 +4,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <sstream>
 #include <string_view>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 
 namespace qs {
@@ -91,6 +92,11 @@ std::string CommandLine::Usage() const {
   return os.str();
 }
 
+bool CommandLine::Given(const std::string& name) const {
+  const auto it = values_.find(name);
+  return it != values_.end() && !it->second.empty();
+}
+
 bool CommandLine::Has(const std::string& name) const {
   const auto it = values_.find(name);
   return (it != values_.end() && !it->second.empty()) || !flags_.at(name).default_value.empty();
@@ -143,6 +149,16 @@ bool CommandLine::GetSwitch(const std::string& name) const { return values_.coun
 RunConfig CommandLine::LoadRunConfig() const {
   RunConfig cfg;
   if (!GetAll("--config").empty()) LoadConfigFile(Get("--config"), &cfg);
+  ApplyOverrides(GetAll("--set"), &cfg);
+  return cfg;
+}
+
+RunConfig CommandLine::LoadRunConfigToResume() const {
+  if (!GetAll("--config").empty() || !Given("--run")) return LoadRunConfig();
+  const std::string saved = Get("--runs-dir") + "/" + Get("--run") + "/config.pbtxt";
+  if (!std::filesystem::exists(saved)) return LoadRunConfig();
+  RunConfig cfg;
+  LoadConfigFile(saved, &cfg);
   ApplyOverrides(GetAll("--set"), &cfg);
   return cfg;
 }

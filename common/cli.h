@@ -37,7 +37,8 @@ class CommandLine {
 
   bool help() const { return help_; }
   std::string Usage() const;
-  bool Has(const std::string& name) const;
+  bool Has(const std::string& name) const;    // given, or with a default
+  bool Given(const std::string& name) const;  // given on the command line
   std::string Get(const std::string& name) const;
   const std::vector<std::string>& GetAll(const std::string& name) const;
   int GetInt(const std::string& name) const;           // ConfigError naming the flag if not an int
@@ -48,6 +49,10 @@ class CommandLine {
 
   // --config FILE (or a default-constructed RunConfig) with every --set applied in order.
   RunConfig LoadRunConfig() const;
+  // For a run being resumed: without --config, the run's own saved config
+  // (<--runs-dir>/<--run>/config.pbtxt, if it exists) with every --set applied, so that resuming
+  // continues the same run; otherwise LoadRunConfig(). The program must define --run and --runs-dir.
+  RunConfig LoadRunConfigToResume() const;
 
  private:
   struct Flag {

@@ -11,13 +11,11 @@
 extern char** environ;
 
 namespace qs {
+namespace {
 
-pid_t SpawnLogged(const std::vector<std::string>& argv, const std::string& log_path) {
-  if (argv.empty()) throw IoError("cannot start a process without a program");
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+// posix_spawn with the file actions given (destroyed here), default signal handling and no
+// signal blocked in the child.
+pid_t Spawn(const std::vector<std::string>& argv, posix_spawn_file_actions_t* actions) {
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
   sigset_t none, all;
@@ -30,11 +28,31 @@ pid_t SpawnLogged(const std::vector<std::string>& argv, const std::string& log_p
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &actions, &attr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  const int rc = posix_spawn(&pid, args[0], actions, &attr, args.data(), environ);
+  posix_spawn_file_actions_destroy(actions);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw IoError("cannot start " + argv[0] + ": " + std::strerror(rc));
   return pid;
+}
+
+}  // namespace
+
+pid_t SpawnLogged(const std::vector<std::string>& argv, const std::string& log_path) {
+  if (argv.empty()) throw IoError("cannot start a process without a program");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  return Spawn(argv, &actions);
+}
+
+pid_t SpawnWithOutput(const std::vector<std::string>& argv, int stdout_fd, int stderr_fd) {
+  if (argv.empty()) throw IoError("cannot start a process without a program");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdout_fd, 1);
+  if (stderr_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stderr_fd, 2);
+  return Spawn(argv, &actions);
 }
 
 }  // namespace qs

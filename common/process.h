@@ -1,5 +1,6 @@
 // Child processes with their output in a log file: how qs-train starts its learner and actors,
-// qs-bench train starts qs-train, and the integration tests start the binaries.
+// qs-bench train starts qs-train, and the integration tests start the binaries. Or with their
+// output on descriptors the caller gives (a pipe, a file): how the tests read what a child says.
 #pragma once
 
 #include <sys/types.h>
@@ -14,5 +15,12 @@ namespace qs {
 // blocks (qs-train waits for SIGINT/SIGTERM itself; that must not leak into its children).
 // Returns the pid; IoError if the process cannot be started.
 pid_t SpawnLogged(const std::vector<std::string>& argv, const std::string& log_path);
+
+// Starts argv[0] with argv, its stdout on stdout_fd and its stderr on stderr_fd (descriptors
+// above 2, e.g. a pipe's write end; the same one for both merges them; -1 keeps the caller's),
+// signals as for SpawnLogged. The caller closes its descriptors after the call; open them
+// close-on-exec (pipe2, O_CLOEXEC) so no child holds them but as its stdout or stderr.
+// Returns the pid; IoError if the process cannot be started.
+pid_t SpawnWithOutput(const std::vector<std::string>& argv, int stdout_fd, int stderr_fd);
 
 }  // namespace qs

@@ -1,15 +1,14 @@
 #!/usr/bin/env bash
 # Learning curves of a run: mean episode return, success rate and H_mu at episode end against
-# env steps, from runs/<run>/metrics.jsonl (qs-learner) or train.jsonl (qs-train --in-process),
-# drawn with gnuplot; optionally beside qs-eval baselines (their summary.json files).
+# env steps, from runs/<run>/metrics.jsonl (qs-learner and qs-train --in-process write the same
+# format, learner/service/metrics_log.h), drawn with gnuplot; optionally beside qs-eval baselines (their summary.json files).
 #   deploy/plot-training.sh RUN_DIR OUT.png [BASELINE_DIR...]
 set -euo pipefail
 run=${1:?usage: plot-training.sh RUN_DIR OUT.png [BASELINE_DIR...]}
 out=${2:?usage: plot-training.sh RUN_DIR OUT.png [BASELINE_DIR...]}
 shift 2
 log="$run/metrics.jsonl"
-[[ -f "$log" ]] || log="$run/train.jsonl"
-[[ -f "$log" ]] || { echo "plot-training.sh: no metrics.jsonl or train.jsonl in $run" >&2; exit 1; }
+[[ -f "$log" ]] || { echo "plot-training.sh: no metrics.jsonl in $run" >&2; exit 1; }
 command -v gnuplot >/dev/null || { echo "plot-training.sh: gnuplot is not installed (deploy/setup.sh installs it)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

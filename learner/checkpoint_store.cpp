@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <unordered_set>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 #include "common/io/crc32c.h"
 #include "common/io/posix_file.h"

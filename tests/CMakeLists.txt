@@ -17,3 +17,6 @@ add_subdirectory(common)
 add_subdirectory(actor)
 add_subdirectory(learner)
 add_subdirectory(integration)
+
+# The layering of docs/design.md §7 (actor and learner siblings over common), on the sources.
+add_test(NAME Layering.ActorAndLearnerAreSiblingsOverCommon COMMAND bash ${PROJECT_SOURCE_DIR}/tests/layering.sh)

@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
+#include "common/config/env_config.h"
 
 namespace qs {
 namespace {
@@ -38,15 +39,6 @@ float CellEntropyBits(float l) {
   const float a = std::abs(l);
   const float e = std::exp(-a);
   return (std::log1p(e) + a * e / (1.0f + e)) / std::numbers::ln2_v<float>;
-}
-
-void ValidateBelief(const BeliefConfig& c) {
-  RequireRange("env.belief.cell_size", c.cell_size(), 0.01f, 2.0f);
-  RequireRange("env.belief.l_occ", c.l_occ(), 1e-3f, 50.0f);
-  RequireRange("env.belief.l_emp", c.l_emp(), -50.0f, -1e-3f);
-  RequireRange("env.belief.ground_tolerance", c.ground_tolerance(), 1e-4f, 1.0f);
-  RequireRange("env.belief.false_positive_rate", c.false_positive_rate(), 0.0f, 1.0f);
-  RequireRange("env.belief.false_negative_rate", c.false_negative_rate(), 0.0f, 1.0f);
 }
 
 BeliefMap::BeliefMap(const World& world, const BeliefConfig& cfg) {

@@ -73,6 +73,5 @@ class BeliefMap {
   double total_entropy_ = 0;
 };
 
-void ValidateBelief(const BeliefConfig& cfg);
 
 }  // namespace qs

@@ -3,14 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
+#include "common/config/env_config.h"
 
 namespace qs {
-
-void ValidateMaps(const MapConfig& c) {
-  RequireRange("env.maps.size_px", c.size_px(), 8, 1024);
-  RequireRange("env.maps.local_extent", c.local_extent(), 0.5f, 100.0f);
-}
 
 EgocentricMaps::EgocentricMaps(const MapConfig& cfg, float floor_x, float floor_y, float cell_size)
     : size_(cfg.size_px()), local_extent_(cfg.local_extent()), cell_(cell_size) {

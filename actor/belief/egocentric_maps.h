@@ -51,7 +51,6 @@ class EgocentricMaps {
   std::vector<float> padded_;       // WarpBilinear's scratch
 };
 
-void ValidateMaps(const MapConfig& cfg);
 
 // Bilinear resampling of a float image src (sw x sh, row-major) through the inverse affine map m
 // (output pixel -> source coordinates, pixel centres at integers), zero outside, scaled by scale

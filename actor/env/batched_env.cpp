@@ -3,20 +3,24 @@
 #include <stdexcept>
 #include <string>
 
-#include "common/config.h"
+#include "actor/env/search_env.h"
+#include "common/config/text_config.h"
 
 namespace qs {
 
-BatchedEnv::BatchedEnv(const ScenarioConfig& scenario, const EnvConfig& env, int num_envs, uint64_t seed_base,
-                       int num_threads)
+BatchedEnv::BatchedEnv(const EnvFactory& make_env, int num_envs, uint64_t seed_base, int num_threads)
     : seed_base_(seed_base), pool_(num_threads) {
   RequireRange("num_envs", num_envs, 1, 4096);
-  for (int k = 0; k < num_envs; ++k) envs_.push_back(std::make_unique<SearchEnv>(scenario, env));
+  for (int k = 0; k < num_envs; ++k) envs_.push_back(make_env());
   seeds_.assign(num_envs, 0);
   episodes_.assign(num_envs, 0);
   results_.resize(num_envs);
   final_obs_.resize(num_envs);
 }
+
+BatchedEnv::BatchedEnv(const ScenarioConfig& scenario, const EnvConfig& env, int num_envs, uint64_t seed_base,
+                       int num_threads)
+    : BatchedEnv([&] { return std::make_unique<SearchEnv>(scenario, env); }, num_envs, seed_base, num_threads) {}
 
 uint64_t BatchedEnv::SeedFor(int k, int episode) const {
   return seed_base_ + static_cast<uint64_t>(k) + static_cast<uint64_t>(episode) * envs_.size();

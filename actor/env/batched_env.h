@@ -1,4 +1,5 @@
-// K SearchEnvs stepped together on a thread pool, finished episodes reset automatically.
+// K envs (env.h; SearchEnvs in training) stepped together on a thread pool, finished episodes
+// reset automatically.
 //
 // Step(actions) steps env k with actions[k] on the pool and returns one StepResult per env.
 // When an episode ends (terminated or truncated), that env is reset at once to the next seed of
@@ -11,17 +12,24 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
-#include "actor/env/search_env.h"
+#include "actor/env/env.h"
+#include "proto/config.pb.h"
 #include "common/thread_pool.h"
 
 namespace qs {
 
+// Makes one env; called num_envs times, on the constructing thread.
+using EnvFactory = std::function<std::unique_ptr<Env>()>;
+
 class BatchedEnv {
  public:
   // num_threads workers besides the caller (0: step on the calling thread).
+  BatchedEnv(const EnvFactory& make_env, int num_envs, uint64_t seed_base, int num_threads);
+  // num_envs SearchEnvs of the scenario (ConfigError for a bad scenario or env config).
   BatchedEnv(const ScenarioConfig& scenario, const EnvConfig& env, int num_envs, uint64_t seed_base, int num_threads);
 
   int size() const { return static_cast<int>(envs_.size()); }
@@ -29,8 +37,8 @@ class BatchedEnv {
   std::vector<const Observation*> Reset();
   const std::vector<StepResult>& Step(const std::vector<int>& actions);
 
-  SearchEnv& env(int k) { return *envs_[k]; }
-  const SearchEnv& env(int k) const { return *envs_[k]; }
+  Env& env(int k) { return *envs_[k]; }
+  const Env& env(int k) const { return *envs_[k]; }
   uint64_t current_seed(int k) const { return seeds_[k]; }
   // The last observation of env k's most recently finished episode (valid after a Step whose
   // result for k was terminated or truncated, until k's next episode ends).
@@ -40,7 +48,7 @@ class BatchedEnv {
  private:
   uint64_t SeedFor(int k, int episode) const;
 
-  std::vector<std::unique_ptr<SearchEnv>> envs_;
+  std::vector<std::unique_ptr<Env>> envs_;
   std::vector<uint64_t> seeds_;
   std::vector<int> episodes_;
   std::vector<StepResult> results_;

@@ -6,17 +6,19 @@
 #include <string_view>
 #include <vector>
 
+#include "common/config/env_config.h"
+
 namespace qs {
 
 // Discrete actions. Forward moves horizontally along the heading; yaw left is counter-clockwise
 // seen from above.
 enum Action : int { kForward = 0, kUp = 1, kDown = 2, kYawLeft = 3, kYawRight = 4, kNothing = 5 };
-inline constexpr int kNumActions = 6;
+inline constexpr int kNumActions = kEnvActions;  // common/config/env_config.h
 std::string_view ActionName(int action);
 
 // Action vector layout: [0, 6) one-hot previous action, 6 start token (no action yet),
 // 7 previous action was valid (1 at the start), 8 time remaining as a fraction of the budget.
-inline constexpr int kActionVectorSize = 9;
+inline constexpr int kActionVectorSize = kEnvActionVectorSize;
 inline constexpr int kStartToken = 6;
 inline constexpr int kPrevValid = 7;
 inline constexpr int kTimeRemaining = 8;

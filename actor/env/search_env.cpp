@@ -6,31 +6,15 @@
 #include <stdexcept>
 
 #include "actor/world/generate_world.h"
-#include "actor/world/scenario.h"
-#include "common/config.h"
+#include "common/config/scenario.h"
+#include "common/config/text_config.h"
+#include "common/config/env_config.h"
 
 namespace qs {
 
 std::string_view ActionName(int action) {
   static constexpr std::string_view kNames[kNumActions] = {"forward", "up", "down", "yaw_left", "yaw_right", "nothing"};
   return action >= 0 && action < kNumActions ? kNames[action] : "unknown";
-}
-
-void ValidateEnv(const EnvConfig& c) {
-  ValidateCamera(c.camera());
-  ValidateBelief(c.belief());
-  ValidateMaps(c.maps());
-  RequireRange("env.drone.radius", c.drone().radius(), 0.01f, 1.0f);
-  RequireRange("env.drone.forward_step", c.drone().forward_step(), 0.01f, 2.0f);
-  RequireRange("env.drone.vertical_step", c.drone().vertical_step(), 0.01f, 2.0f);
-  RequireRange("env.drone.yaw_step_deg", c.drone().yaw_step_deg(), 0.1f, 180.0f);
-  RequireRange("env.reward.time_penalty", c.reward().time_penalty(), 0.0f, 100.0f);
-  RequireRange("env.reward.collision_penalty", c.reward().collision_penalty(), 0.0f, 100.0f);
-  RequireRange("env.max_steps", c.max_steps(), 1, 1000000);
-  RequireRange("env.success_entropy", c.success_entropy(), 0.0f, 1.0f);
-  Require(c.camera().width() / c.camera().pool() == c.maps().size_px() &&
-              c.camera().height() / c.camera().pool() == c.maps().size_px(),
-          "env.camera.pool", c.camera().pool(), "camera size / pool must equal env.maps.size_px (one observation size)");
 }
 
 Pose ApplyAction(const Pose& pose, int action, const DroneConfig& drone) {

@@ -17,6 +17,7 @@
 #include "actor/belief/belief_map.h"
 #include "actor/belief/egocentric_maps.h"
 #include "actor/belief/target_sensor.h"
+#include "actor/env/env.h"
 #include "actor/env/observation.h"
 #include "actor/sim/collision.h"
 #include "actor/sim/depth_camera.h"
@@ -27,31 +28,10 @@
 
 namespace qs {
 
-struct StepInfo {
-  double mean_entropy = 1.0;        // H_mu after this step
-  double mutual_information = 0.0;  // bits gained this step (Eq. 2.5)
-  bool invalid = false;             // the action would have collided and was not executed
-  bool success = false;             // H_mu < success_entropy
-  Pose pose;                        // pose after this step
-  int step = 0;                     // steps taken in this episode, this one included
-};
-
-struct StepResult {
-  const Observation* observation = nullptr;
-  float reward = 0.0f;
-  bool terminated = false;
-  bool truncated = false;
-  StepInfo info;
-};
-
-// ConfigError naming the first bad field of the env config (camera, belief, maps, drone, reward,
-// budget).
-void ValidateEnv(const EnvConfig& cfg);
-
 // The pose an action leads to, ignoring obstacles.
 Pose ApplyAction(const Pose& pose, int action, const DroneConfig& drone);
 
-class SearchEnv {
+class SearchEnv : public Env {
  public:
   // ConfigError for a bad scenario or env config. Not copyable or movable (the sensor refers to
   // the camera); hold envs by unique_ptr.
@@ -59,8 +39,8 @@ class SearchEnv {
   SearchEnv(const SearchEnv&) = delete;
   SearchEnv& operator=(const SearchEnv&) = delete;
 
-  const Observation& Reset(uint64_t seed);
-  StepResult Step(int action);
+  const Observation& Reset(uint64_t seed) override;
+  StepResult Step(int action) override;
 
   // What Step(action) would do, without changing anything: validity and the information gain of
   // the observation it would make (privileged: uses the true world). For the greedy baseline.
@@ -74,11 +54,11 @@ class SearchEnv {
   const BeliefMap& belief() const { return *belief_; }
   const DepthCamera& camera() const { return camera_; }
   const CollisionWorld& collision() const { return *collision_; }
-  const Pose& pose() const { return pose_; }
-  const Observation& observation() const { return obs_; }
+  const Pose& pose() const override { return pose_; }
+  const Observation& observation() const override { return obs_; }
   // Full-resolution z-depth of the latest render, camera width x height.
   const std::vector<float>& depth() const { return depth_; }
-  int step_count() const { return step_; }
+  int step_count() const override { return step_; }
   // Depth images rendered since construction (steps that do not move reuse the last image).
   int64_t renders() const { return renders_; }
   bool done() const { return done_; }

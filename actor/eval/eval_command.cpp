@@ -16,9 +16,10 @@
 #include "actor/eval/plots.h"
 #include "actor/eval/results_io.h"
 #include "actor/eval/runner.h"
-#include "actor/world/scenario.h"
-#include "common/config.h"
+#include "common/config/scenario.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
+#include "common/config/env_config.h"
 
 namespace qs {
 namespace {

@@ -7,13 +7,15 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
 #include "actor/eval/eval_command.h"
 #include "actor/eval/results_io.h"
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "common/cli.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 
 namespace qs {
@@ -23,7 +25,7 @@ int Main(int argc, char** argv) {
   CommandLine cli("qs-eval",
                   "Evaluates a policy over seeded episodes of the full budget (CSV, JSON, markdown, plots, video);\n"
                   "`qs-eval compare DIR...` puts evaluations side by side with the significance tests.");
-  cli.AddFlag("--policy", "P", "random | greedy | path to a policy weights file (PolicyWeights)");
+  cli.AddFlag("--policy", "P", "random | greedy | a policy weights file (PolicyWeights) | a model folder (models/NAME: weights.pb + config.pbtxt)");
   cli.AddFlag("--scenario", "NAME", "single-room | multi-room | varying-doorway (default: the config's)");
   cli.AddFlag("--episodes", "N", "episodes (one world seed each)", "200");
   cli.AddFlag("--seed-base", "S", "first world seed (default: seeds.eval_base); the same for every method");
@@ -55,7 +57,23 @@ int Main(int argc, char** argv) {
   } else {
     if (!cli.Has("--policy")) throw ConfigError("--policy: required (random, greedy or a checkpoint path; see --help)");
     EvaluateOptions o;
+    o.policy.policy = cli.Get("--policy");
     o.config = cli.LoadRunConfig();
+    if (std::filesystem::is_directory(o.policy.policy)) {
+      // A shipped model folder (models/NAME): its weights, and its run's config unless --config
+      // names another; the method is named after the folder unless --name says otherwise.
+      const std::filesystem::path dir(o.policy.policy);
+      const std::string weights = (dir / "weights.pb").string(), config = (dir / "config.pbtxt").string();
+      if (!std::filesystem::is_regular_file(weights)) throw ConfigError("--policy " + dir.string() + ": a folder without weights.pb");
+      if (cli.GetAll("--config").empty()) {
+        if (!std::filesystem::is_regular_file(config)) throw ConfigError("--policy " + dir.string() + ": a folder without config.pbtxt");
+        o.config = RunConfig{};
+        LoadConfigFile(config, &o.config);
+        ApplyOverrides(cli.GetAll("--set"), &o.config);
+      }
+      o.policy.name = (dir.filename().empty() ? dir.parent_path() : dir).filename().string();
+      o.policy.policy = weights;
+    }
     if (cli.Has("--scenario")) {
       const std::string s = cli.Get("--scenario");
       ScenarioPreset(s);  // ConfigError naming the presets if unknown
@@ -63,7 +81,6 @@ int Main(int argc, char** argv) {
     } else if (!o.config.scenario().has_preset() && !o.config.scenario().has_n_rooms()) {
       throw ConfigError("--scenario: required (single-room, multi-room or varying-doorway) unless the config sets one");
     }
-    o.policy.policy = cli.Get("--policy");
     o.policy.sample = cli.GetSwitch("--sample");
     o.policy.sample_seed = cli.GetU64("--sample-seed");
     o.policy.batch = cli.GetInt("--batch");

@@ -4,6 +4,7 @@
 
 #include "common/error.h"
 #include "common/thread_pool.h"
+#include "common/config/env_config.h"
 
 namespace qs {
 

@@ -5,10 +5,9 @@
 #include <google/protobuf/util/message_differencer.h>
 
 #include "actor/env/search_env.h"
-#include "actor/world/scenario.h"
+#include "common/config/run_config.h"
 #include "common/nn/network_config.h"
 #include "common/nn/weights_io.h"
-#include "learner/ppo/ppo_config.h"
 
 namespace qs {
 
@@ -16,10 +15,7 @@ std::string ActorInput::Problem(const Received<RunConfig>& r) const {
   if (r.source != kLearnerSource) return "not from the learner (source '" + r.source + "')";
   if (r.message.run_id() != run_id_) return "for run '" + r.message.run_id() + "'";
   try {  // what the actor builds from it: envs, network, batches
-    ResolveScenario(r.message.scenario());
-    ValidateEnv(r.message.env());
-    nn::ValidateNetwork(r.message.network());
-    ValidatePpo(r.message.ppo());
+    ValidateRunConfig(r.message);
   } catch (const std::exception& e) {
     return e.what();
   }

@@ -34,11 +34,15 @@ struct ActorOptions {
 class ActorService {
  public:
   ActorService(const ActorOptions& options, const TransportConfig& transport, Participant* participant);
+  ~ActorService();
+  // Returns once shutdown is requested, its last chunks acknowledged (or 2 s passed). The caller
+  // ends the process (qs-actor bounds the DDS teardown with ExitAfter).
   void Run();
 
   uint64_t chunks_sent() const { return chunks_sent_; }
 
  private:
+  struct Loop;
   ActorOptions opt_;
   TransportConfig transport_;
   Participant* participant_;

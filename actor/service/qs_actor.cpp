@@ -9,7 +9,7 @@
 
 #include "actor/service/actor_service.h"
 #include "common/cli.h"
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 #include "common/logging.h"
 #include "common/transport/signal_shutdown.h"
@@ -58,6 +58,7 @@ int Main(int argc, char** argv) {
   ActorService service(opt, transport, &participant);
   service.Run();
   spdlog::info("stopped after {} chunks", service.chunks_sent());
+  ExitAfter(std::chrono::seconds(5), 0);  // nothing left to send; the DDS teardown must not hang us
   return 0;
 }
 

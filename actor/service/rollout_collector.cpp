@@ -66,84 +66,91 @@ void RolloutCollector::Values(const std::vector<const Observation*>& obs, const 
   std::copy_n(vvalue_.begin(), n, out);
 }
 
-void RolloutCollector::Collect(RolloutBatch* batch, std::vector<EpisodeRecord>* finished) {
+// Records the observation each env acts on at step t, then acts on the batch's own copy of it.
+void RolloutCollector::Act(RolloutBatch* batch, int64_t t) {
+  const size_t img = static_cast<size_t>(s_) * s_;
+  for (int e = 0; e < k_; ++e) {
+    const Observation& o = *obs_[e];
+    batch->SetObservation(e, t, o.depth.data(), o.local_map.data(), o.global_map.data(), o.action_vector.data());
+    batch->episode_start[batch->row(e, t)] = start_[e];
+    batch->RecordState(e, t, h_.data() + e * h_size_, c_.data() + e * h_size_);
+    std::copy(o.action_vector.begin(), o.action_vector.end(), av_.begin() + e * v_);
+  }
+  nn::PolicyNet::ActInput in;
+  const uint8_t* first = batch->obs_at(0, t);
+  for (int k = 0; k < nn::PolicyNetConfig::kImages; ++k) in.obs.images[k] = first + k * img;
+  in.obs.image_stride = batch->steps * batch->obs_size();  // env e's row (e, t) is steps rows further
+  in.obs.action_vec = av_.data();
+  in.episode_start = start_.data();
+  in.h = h_.data();
+  in.c = c_.data();
+  in.k = k_;
+  nn::PolicyNet::ActOutput out;
+  out.h = h_.data();
+  out.c = c_.data();
+  out.action = actions_.data();
+  out.logp = logp_.data();
+  out.value = value_.data();
+  net_->Act(in, out, nn::ActMode::kSample, &rng_);
+}
+
+// Env e's result of step t into the batch and its running episode; a finished episode is reported.
+// Returns true if the episode hit the time limit (its final observation needs a value).
+bool RolloutCollector::Record(const StepResult& res, int e, int64_t t, RolloutBatch* batch,
+                              std::vector<FinishedEpisode>* finished) {
+  const int64_t r = batch->row(e, t);
+  batch->actions[r] = actions_[e];
+  batch->logp[r] = logp_[e];
+  batch->values[r] = value_[e];
+  batch->rewards[r] = res.reward;
+  batch->terminated[r] = res.terminated;
+  batch->truncated[r] = res.truncated;
+  batch->truncation_value[r] = 0.0f;
+  Running& run = running_[e];
+  run.ret += res.reward;
+  run.invalid += res.info.invalid;
+  ++run.steps;
+  if (res.info.success && run.success_step < 0) run.success_step = run.steps;
+  run.poses.push_back(res.info.pose);
+  start_[e] = 0;
+  obs_[e] = res.observation;
+  if (!res.terminated && !res.truncated) return false;
+  FinishedEpisode rec;
+  rec.env = e;
+  rec.seed = envs_->current_seed(e) - static_cast<uint64_t>(k_);  // the seed of the episode that ended
+  rec.steps = run.steps;
+  rec.episode_return = run.ret;
+  rec.success = res.info.success;
+  rec.success_step = run.success_step;
+  rec.final_entropy = res.info.mean_entropy;
+  rec.invalid_actions = run.invalid;
+  rec.poses = std::move(run.poses);
+  finished->push_back(std::move(rec));
+  run = Running{};
+  run.poses.push_back(envs_->env(e).pose());  // the new episode's start
+  start_[e] = 1;
+  return res.truncated;
+}
+
+void RolloutCollector::Collect(RolloutBatch* batch, std::vector<FinishedEpisode>* finished) {
   if (batch->envs != k_ || batch->hidden != h_size_ || batch->image_size != s_ || batch->action_vector_size != v_) {
     throw std::invalid_argument("RolloutCollector::Collect: batch shape does not match the envs and the network");
   }
-  const int64_t steps = batch->steps;
-  const size_t img = static_cast<size_t>(s_) * s_;
   std::vector<int> ended_truncated;
   std::vector<const Observation*> final_obs;
   std::vector<uint8_t> no_starts;
   std::vector<float> tvalues;
-  for (int64_t t = 0; t < steps; ++t) {
-    // Record the observation each env acts on, then act on the batch's own copy of it.
-    for (int e = 0; e < k_; ++e) {
-      const Observation& o = *obs_[e];
-      batch->SetObservation(e, t, o.depth.data(), o.local_map.data(), o.global_map.data(), o.action_vector.data());
-      batch->episode_start[batch->row(e, t)] = start_[e];
-      batch->RecordState(e, t, h_.data() + e * h_size_, c_.data() + e * h_size_);
-      std::copy(o.action_vector.begin(), o.action_vector.end(), av_.begin() + e * v_);
-    }
-    nn::PolicyNet::ActInput in;
-    const uint8_t* first = batch->obs_at(0, t);
-    for (int k = 0; k < nn::PolicyNetConfig::kImages; ++k) in.obs.images[k] = first + k * img;
-    in.obs.image_stride = steps * batch->obs_size();  // env e's row (e, t) is steps rows further
-    in.obs.action_vec = av_.data();
-    in.episode_start = start_.data();
-    in.h = h_.data();
-    in.c = c_.data();
-    in.k = k_;
-    nn::PolicyNet::ActOutput out;
-    out.h = h_.data();
-    out.c = c_.data();
-    out.action = actions_.data();
-    out.logp = logp_.data();
-    out.value = value_.data();
-    net_->Act(in, out, nn::ActMode::kSample, &rng_);
-
+  for (int64_t t = 0; t < batch->steps; ++t) {
+    Act(batch, t);
     const std::vector<int> actions(actions_.begin(), actions_.end());
     const std::vector<StepResult>& results = envs_->Step(actions);
     ended_truncated.clear();
     final_obs.clear();
     for (int e = 0; e < k_; ++e) {
-      const int64_t r = batch->row(e, t);
-      const StepResult& res = results[e];
-      batch->actions[r] = actions_[e];
-      batch->logp[r] = logp_[e];
-      batch->values[r] = value_[e];
-      batch->rewards[r] = res.reward;
-      batch->terminated[r] = res.terminated;
-      batch->truncated[r] = res.truncated;
-      batch->truncation_value[r] = 0.0f;
-      Running& run = running_[e];
-      run.ret += res.reward;
-      run.invalid += res.info.invalid;
-      ++run.steps;
-      if (res.info.success && run.success_step < 0) run.success_step = run.steps;
-      run.poses.push_back(res.info.pose);
-      start_[e] = 0;
-      if (res.terminated || res.truncated) {
-        EpisodeRecord rec;
-        rec.env = e;
-        rec.seed = envs_->current_seed(e) - static_cast<uint64_t>(k_);  // the seed of the episode that ended
-        rec.steps = run.steps;
-        rec.episode_return = run.ret;
-        rec.success = res.info.success;
-        rec.success_step = run.success_step;
-        rec.final_entropy = res.info.mean_entropy;
-        rec.invalid_actions = run.invalid;
-        rec.poses = std::move(run.poses);
-        finished->push_back(std::move(rec));
-        run = Running{};
-        run.poses.push_back(envs_->env(e).pose());  // the new episode's start
-        start_[e] = 1;
-        if (res.truncated) {
-          ended_truncated.push_back(e);
-          final_obs.push_back(&envs_->final_observation(e));
-        }
+      if (Record(results[e], e, t, batch, finished)) {
+        ended_truncated.push_back(e);
+        final_obs.push_back(&envs_->final_observation(e));
       }
-      obs_[e] = res.observation;
     }
     if (!ended_truncated.empty()) {
       // V(final observation) with the state after this step: bootstraps the time-limit cut.

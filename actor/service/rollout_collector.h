@@ -6,7 +6,7 @@
 // observation acted on, episode-start flags, the LSTM state entering each sequence, action,
 // behaviour log-probability and value, reward, terminated/truncated, V(final observation) for
 // truncated episodes (with the state after the step, before the reset), and the bootstrap
-// value after the last step. Finished episodes are reported as EpisodeRecords.
+// value after the last step. Finished episodes are reported as FinishedEpisodes.
 // Not thread-safe; the env stepping inside is parallel (BatchedEnv's pool).
 #pragma once
 
@@ -16,11 +16,11 @@
 #include "actor/env/batched_env.h"
 #include "common/nn/policy_net.h"
 #include "common/random.h"
-#include "learner/ppo/rollout_batch.h"
+#include "common/rollout/rollout_batch.h"
 
 namespace qs {
 
-struct EpisodeRecord {
+struct FinishedEpisode {
   int env = 0;
   uint64_t seed = 0;
   int steps = 0;
@@ -39,7 +39,7 @@ class RolloutCollector {
   RolloutCollector(BatchedEnv* envs, nn::PolicyNet* net, uint64_t seed);
 
   // batch must be Allocate()d for envs->size() envs and the net's LSTM width.
-  void Collect(RolloutBatch* batch, std::vector<EpisodeRecord>* finished);
+  void Collect(RolloutBatch* batch, std::vector<FinishedEpisode>* finished);
 
  private:
   struct Running {
@@ -49,6 +49,8 @@ class RolloutCollector {
     int success_step = -1;
     std::vector<Pose> poses;
   };
+  void Act(RolloutBatch* batch, int64_t t);
+  bool Record(const StepResult& res, int e, int64_t t, RolloutBatch* batch, std::vector<FinishedEpisode>* finished);
   // Values of the given observations, each with its own (h, c) (copied; nothing advances).
   void Values(const std::vector<const Observation*>& obs, const std::vector<int>& envs, const std::vector<uint8_t>& starts,
               float* out);

@@ -7,7 +7,8 @@
 #include <limits>
 #include <numbers>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
+#include "common/config/env_config.h"
 
 namespace qs {
 namespace {
@@ -16,19 +17,6 @@ constexpr int kTile = 4;  // 4x4 pixels per 16-wide packet
 constexpr float kDegToRad = std::numbers::pi_v<float> / 180.0f;
 
 }  // namespace
-
-void ValidateCamera(const CameraConfig& c) {
-  RequireRange("env.camera.width", c.width(), 8, 4096);
-  RequireRange("env.camera.height", c.height(), 8, 4096);
-  RequireRange("env.camera.fov_deg", c.fov_deg(), 10.0f, 170.0f);
-  RequireRange("env.camera.pitch_deg", c.pitch_deg(), -89.0f, 89.0f);
-  RequireRange("env.camera.depth_max", c.depth_max(), 0.1f, 1000.0f);
-  RequireRange("env.camera.pool", c.pool(), 1, 16);
-  Require(c.width() % kTile == 0, "env.camera.width", c.width(), "must be a multiple of 4 (packet tiles)");
-  Require(c.height() % kTile == 0, "env.camera.height", c.height(), "must be a multiple of 4 (packet tiles)");
-  Require(c.width() % c.pool() == 0, "env.camera.width", c.width(), "must be a multiple of env.camera.pool");
-  Require(c.height() % c.pool() == 0, "env.camera.height", c.height(), "must be a multiple of env.camera.pool");
-}
 
 DepthCamera::DepthCamera(const CameraConfig& cfg) {
   ValidateCamera(cfg);

@@ -51,6 +51,5 @@ class DepthCamera {
   float fx_, fy_;
 };
 
-void ValidateCamera(const CameraConfig& cfg);
 
 }  // namespace qs

@@ -19,7 +19,7 @@
 #include "actor/env/search_env.h"
 #include "actor/tools/draw.h"
 #include "actor/world/generate_world.h"
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "common/cli.h"
 #include "common/error.h"
 #include "common/random.h"

@@ -7,7 +7,7 @@
 
 #include "actor/world/floor_plan.h"
 #include "actor/world/objects.h"
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "common/error.h"
 #include "common/random.h"
 

@@ -1,6 +1,6 @@
 #include "common/nn/network_config.h"
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 
 namespace qs::nn {
 
@@ -16,6 +16,8 @@ void ValidateNetwork(const NetworkConfig& c) {
   RequireRange("network.lstm_hidden", c.lstm_hidden(), 1, 8192);
   RequireRange("network.head_hidden", c.head_hidden(), 1, 8192);
   RequireRange("network.head_hidden_first", c.head_hidden_first(), 0, 8192);
+  Require(!(c.critic_lstm() && c.critic_detached()), "network.critic_detached", c.critic_detached(),
+          "excludes network.critic_lstm (a critic with its own LSTM has nothing to detach from)");
   RequireRange("network.n_actions", c.n_actions(), 2, 1024);
   // Each width is bounded alone, but their products are not: a run config arriving over DDS
   // could otherwise make an actor allocate terabytes (4 bytes per parameter, grads as many).
@@ -52,6 +54,7 @@ PolicyNetConfig FromProto(const NetworkConfig& c) {
   p.head_hidden = c.head_hidden();
   p.head_hidden_first = c.head_hidden_first();
   p.critic_lstm = c.critic_lstm();
+  p.critic_detached = c.critic_detached();
   p.n_actions = c.n_actions();
   p.init_seed = c.init_seed();
   return p;

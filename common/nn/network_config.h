@@ -19,6 +19,7 @@ struct PolicyNetConfig {
   int64_t head_hidden = 64;       // actor and critic hidden width (the last hidden layer)
   int64_t head_hidden_first = 0;  // P: a first hidden layer in each head before head_hidden, 0 none
   bool critic_lstm = false;       // the critic has its own LSTM (state per env [h_actor, h_critic])
+  bool critic_detached = false;   // the critic reads the LSTM's output; no value gradient into it
   int64_t n_actions = 6;          // A
   uint64_t init_seed = 1;
 

@@ -385,9 +385,9 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
   };
 
   // Heads (in reverse of the forward: critic, then actor). The critic's goes into its own LSTM's
-  // output gradient when it has one, else into the shared dh.
+  // output gradient when it has one, nowhere when it is detached, else into the shared dh.
   T* dh = zeroed(ws.dh, N * H);
-  T* dh_critic = cfg.critic_lstm ? zeroed(ws.dh_critic, N * H) : dh;
+  T* dh_critic = cfg.critic_lstm ? zeroed(ws.dh_critic, N * H) : cfg.critic_detached ? nullptr : dh;
   const T* critic_in = cfg.critic_lstm ? ws.ch.data() : ws.h.data();
   if (dvalues)
     HeadBackward(off_->critic, 1, N, critic_in, ws.critic_first.data(), ws.critic_hidden.data(), dvalues, ws,

@@ -9,6 +9,8 @@
 // Two options (NetworkConfig): head_hidden_first P puts a FC [P] ─ReLU─ before each head's FC [64],
 // and critic_lstm gives the critic an LSTM [H] of its own on the same concat, in which case the
 // recurrent state of an env (every h and c below) is [h_actor, h_critic]: state_size() = 2H.
+// critic_detached keeps one LSTM but stops the value gradient at its output (the critic head
+// alone learns from the value loss).
 // With the thesis widths (S 84, convs 32/64/64, F 256, E 64, H 256, A 6) the concat is 832 wide
 // and there are 3,774,887 parameters, all in one contiguous buffer described by layout()
 // (names and shapes in docs/network.md); grads() has the same layout.

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/transport/dds_check.h"
 #include "common/transport/qos.h"
 #include "common/transport/transport_config.h"

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 
 namespace qs {

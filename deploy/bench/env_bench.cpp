@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "actor/env/search_env.h"
-#include "actor/world/scenario.h"
-#include "common/config.h"
+#include "common/config/scenario.h"
+#include "common/config/text_config.h"
 #include "common/random.h"
 #include "deploy/bench/benches.h"
 #include "deploy/bench/report.h"

@@ -27,7 +27,7 @@
 #include <string>
 #include <vector>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/nn/policy_net.h"
 #include "common/random.h"
 #include "deploy/bench/benches.h"

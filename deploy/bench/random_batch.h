@@ -3,7 +3,7 @@
 #pragma once
 
 #include "common/random.h"
-#include "learner/ppo/rollout_batch.h"
+#include "common/rollout/rollout_batch.h"
 
 namespace qs::bench {
 

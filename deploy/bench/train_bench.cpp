@@ -36,9 +36,10 @@
 
 #include "actor/env/batched_env.h"
 #include "actor/service/rollout_collector.h"
-#include "actor/world/scenario.h"
+#include "common/config/run_config.h"
+#include "common/config/scenario.h"
 #include "common/cli.h"
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 #include "common/host.h"
 #include "common/nn/network_config.h"
@@ -96,8 +97,8 @@ int RunTrainBench(const std::vector<std::string>& args) {
   RequireRange("--updates", updates, 1, 1000);
   RequireRange("--reps", reps, 1, 100);
   const RunConfig cfg = cli.LoadRunConfig();
+  ValidateRunConfig(cfg);
   const PpoConfig& ppo = cfg.ppo();
-  ValidatePpo(ppo);
   const int64_t batch_steps = static_cast<int64_t>(ppo.n_envs()) * ppo.n_steps();
   const int cores = omp_get_num_procs(), threads = omp_get_max_threads();
   const std::string nice = cli.Has("--actor-nice") ? cli.Get("--actor-nice") : "qs-train's default";
@@ -148,7 +149,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
     RolloutBatch batch;
     batch.Allocate(envs, ppo.seq_len(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
                    net_cfg.state_size());
-    std::vector<EpisodeRecord> finished;
+    std::vector<FinishedEpisode> finished;
     for (int r = 0; r < reps; ++r) {
       const double t0 = NowSeconds();
       collector.Collect(&batch, &finished);

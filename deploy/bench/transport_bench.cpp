@@ -35,7 +35,7 @@
 #include <thread>
 #include <vector>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/host.h"
 #include "common/transport/participant.h"
 #include "common/transport/reader.h"

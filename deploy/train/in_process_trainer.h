@@ -2,10 +2,9 @@
 // transport. The distributed learner reuses the same PpoUpdater step; the actor service reuses
 // the collector's way of acting.
 //
-// Every update writes one JSON line to <run_dir>/train.jsonl (update, version, env steps,
-// losses, KL, clip fraction, explained variance, grad norm, lr, samples/s, collection and
-// update seconds, and the episodes that ended during the batch: count, mean return, success
-// rate, mean final H_mu, mean invalid actions) and saves the weights to
+// Every update writes the learner's TrainingMetrics (the same JSON line format, metrics_log.h)
+// to <run_dir>/metrics.jsonl and TensorBoard scalars to <run_dir>/tb/, without what only a
+// distributed run has (policy lag, dropped chunks, actors alive), and saves the weights to
 // <run_dir>/checkpoints/weights.pb (atomically) every checkpoint_every updates and at the end.
 #pragma once
 

@@ -11,10 +11,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 #include "common/process.h"
 #include "common/transport/participant.h"
@@ -26,27 +28,107 @@ namespace qs {
 
 using namespace std::chrono_literals;
 
+namespace {
+
+// The child processes of one launch and how they are started, restarted and stopped.
+class Children {
+ public:
+  Children(const LaunchOptions& o, std::string run_dir) : o_(o), run_dir_(std::move(run_dir)) {}
+
+  void StartLearner(const std::string& config_path) {
+    std::vector<std::string> argv = {o_.bin_dir + "/qs-learner", "--config", config_path, "--runs-dir", o_.runs_dir,
+                                     "--checkpoint-every", std::to_string(o_.checkpoint_every)};
+    if (o_.resume) argv.push_back("--resume");
+    learner_ = SpawnLogged(argv, run_dir_ + "/logs/learner.log");
+  }
+  void StartActor(int id) {
+    const TransportConfig& tc = o_.config.transport();
+    actors_[id] = SpawnLogged({o_.bin_dir + "/qs-actor", "--run", o_.config.run_id(), "--actor-id", std::to_string(id),
+                               "--envs", std::to_string(o_.envs_per_actor), "--domain", std::to_string(tc.domain_id()),
+                               "--profile", tc.profile(), "--nice", std::to_string(o_.actor_nice)},
+                              run_dir_ + "/logs/actor-" + std::to_string(id) + ".log");
+  }
+  pid_t learner() const { return learner_; }
+
+  // The learner's wait status once it has exited.
+  std::optional<int> LearnerExited() {
+    int status = 0;
+    if (waitpid(learner_, &status, WNOHANG) == learner_) return status;
+    return std::nullopt;
+  }
+
+  // Restarts every actor that died, up to max_restarts in all; none while stopping.
+  void RestartDeadActors(bool stopping) {
+    for (auto& [id, pid] : actors_) {
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) != pid) continue;
+      if (stopping || restarts_ >= o_.max_restarts) continue;
+      ++restarts_;
+      std::fprintf(stderr, "\nqs-train: actor %d (pid %d) died (%s %d); restarting (%d/%d)\n", id, pid,
+                   WIFSIGNALED(status) ? "signal" : "exit", WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status),
+                   restarts_, o_.max_restarts);
+      StartActor(id);
+    }
+  }
+
+  // SIGTERM to every actor, SIGKILL to those still there after 5 s.
+  void StopActors() {
+    for (auto& [id, pid] : actors_) kill(pid, SIGTERM);
+    for (auto& [id, pid] : actors_) {
+      int status = 0;
+      for (int i = 0; i < 100 && waitpid(pid, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(50ms);
+      if (waitpid(pid, &status, WNOHANG) == 0) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+      }
+    }
+  }
+
+ private:
+  const LaunchOptions& o_;
+  std::string run_dir_;
+  pid_t learner_ = -1;
+  std::map<int, pid_t> actors_;  // actor id -> pid
+  int restarts_ = 0;
+};
+
+// The one live progress line of a metrics message.
+void PrintProgress(const TrainingMetrics& m, int64_t total_steps, double wall_s, bool tty) {
+  const double rate = m.env_steps() / std::max(1e-9, wall_s);
+  const double eta = rate > 0 ? (total_steps - m.env_steps()) / rate : 0;
+  std::fprintf(stderr, "%supdate %lu  env steps %ld/%ld  %.0f steps/s  return %.2f  success %.2f  H_mu %.3f  actors %u  ETA %.0f s%s",
+               tty ? "\r" : "", static_cast<unsigned long>(m.update()), static_cast<long>(m.env_steps()),
+               static_cast<long>(total_steps), rate, m.episodes().mean_return(), m.episodes().success_rate(),
+               m.episodes().mean_final_entropy(), m.actors_alive(), eta, tty ? "   " : "\n");
+}
+
+// Creates <run_dir>/logs and writes the config the learner reads to <run_dir>/launch.pbtxt.
+std::string WriteLaunchConfig(const RunConfig& cfg, const std::string& run_dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(run_dir + "/logs", ec);
+  if (ec) throw IoError("cannot create " + run_dir + "/logs: " + ec.message());
+  const std::string path = run_dir + "/launch.pbtxt";
+  std::ofstream out(path);
+  out << ToTextConfig(cfg);
+  if (!out) throw IoError("cannot write " + path);
+  return path;
+}
+
+}  // namespace
+
 int RunLauncher(const LaunchOptions& o) {
   RequireRange("--actors", o.actors, 1, 256);
   RequireRange("--envs", o.envs_per_actor, 1, 1024);
   RequireRange("--actor-nice", o.actor_nice, 0, 19);
-  const std::string learner_bin = o.bin_dir + "/qs-learner", actor_bin = o.bin_dir + "/qs-actor";
-  for (const auto& b : {learner_bin, actor_bin}) {
-    if (access(b.c_str(), X_OK) != 0) throw IoError("cannot find " + b + " (build it: cmake --build --preset release)");
+  for (const char* b : {"/qs-learner", "/qs-actor"}) {
+    if (access((o.bin_dir + b).c_str(), X_OK) != 0) {
+      throw IoError("cannot find " + o.bin_dir + b + " (build it: cmake --build --preset release)");
+    }
   }
   const RunConfig& cfg = o.config;
   ValidateRunId(cfg.run_id());
   const std::string run_dir = o.runs_dir + "/" + cfg.run_id();
-  std::error_code ec;
-  std::filesystem::create_directories(run_dir + "/logs", ec);
-  if (ec) throw IoError("cannot create " + run_dir + "/logs: " + ec.message());
-  const std::string config_path = run_dir + "/launch.pbtxt";
-  {
-    std::ofstream out(config_path);
-    out << ToTextConfig(cfg);
-    if (!out) throw IoError("cannot write " + config_path);
-  }
-  const std::string domain = std::to_string(cfg.transport().domain_id());
+  const std::string config_path = WriteLaunchConfig(cfg, run_dir);
 
   // SIGINT/SIGTERM are blocked (qs-train's main installed SignalShutdown); poll them here.
   sigset_t stop_signals;
@@ -58,72 +140,36 @@ int RunLauncher(const LaunchOptions& o) {
   // (libgomp's default) burn the CPU the other processes need; waiting threads sleep instead.
   // libgomp reads this when a process starts, so it is set for the children here.
   setenv("OMP_WAIT_POLICY", "PASSIVE", /*overwrite=*/0);
-  const pid_t learner = SpawnLogged({learner_bin, "--config", config_path, "--runs-dir", o.runs_dir, "--checkpoint-every",
-                               std::to_string(o.checkpoint_every)},
-                              run_dir + "/logs/learner.log");
-  std::map<int, pid_t> actors;  // actor id -> pid
-  auto start_actor = [&](int id) {
-    actors[id] = SpawnLogged({actor_bin, "--run", cfg.run_id(), "--actor-id", std::to_string(id), "--envs",
-                        std::to_string(o.envs_per_actor), "--domain", domain, "--profile", cfg.transport().profile(),
-                        "--nice", std::to_string(o.actor_nice)},
-                       run_dir + "/logs/actor-" + std::to_string(id) + ".log");
-  };
-  for (int id = 0; id < o.actors; ++id) start_actor(id);
+  Children children(o, run_dir);
+  children.StartLearner(config_path);
+  for (int id = 0; id < o.actors; ++id) children.StartActor(id);
   std::fprintf(stderr, "qs-train: run '%s': learner (pid %d) and %d actors x %d envs; logs in %s/logs\n",
-               cfg.run_id().c_str(), learner, o.actors, o.envs_per_actor, run_dir.c_str());
+               cfg.run_id().c_str(), children.learner(), o.actors, o.envs_per_actor, run_dir.c_str());
 
   Participant participant(cfg.transport(), "qs-train");
   Reader<TrainingMetrics> metrics(participant, kMetricsTopic, cfg.run_id(), cfg.transport());
   std::vector<Received<TrainingMetrics>> got;
   const bool tty = isatty(STDERR_FILENO);
-  int restarts = 0, learner_status = -1;
   bool stopping = false;
+  std::optional<int> learner_status;
   const auto t0 = std::chrono::steady_clock::now();
-  while (true) {
+  while (!(learner_status = children.LearnerExited())) {
     // Ctrl-C / SIGTERM: the learner first (it saves its weights), the actors after it exits.
     timespec zero{0, 0};
     if (!stopping && sigtimedwait(&stop_signals, nullptr, &zero) > 0) {
       std::fprintf(stderr, "\nqs-train: stopping: the learner saves its weights first\n");
-      kill(learner, SIGTERM);
+      kill(children.learner(), SIGTERM);
       stopping = true;
     }
-    int status = 0;
-    if (waitpid(learner, &status, WNOHANG) == learner) {
-      learner_status = status;
-      break;
-    }
-    for (auto& [id, pid] : actors) {
-      if (waitpid(pid, &status, WNOHANG) != pid) continue;
-      if (stopping || restarts >= o.max_restarts) continue;
-      ++restarts;
-      std::fprintf(stderr, "\nqs-train: actor %d (pid %d) died (%s %d); restarting (%d/%d)\n", id, pid,
-                   WIFSIGNALED(status) ? "signal" : "exit", WIFSIGNALED(status) ? WTERMSIG(status) : WEXITSTATUS(status),
-                   restarts, o.max_restarts);
-      start_actor(id);
-    }
+    children.RestartDeadActors(stopping);
     got.clear();
     metrics.Take(&got, 200ms);
-    for (const auto& r : got) {
-      const TrainingMetrics& m = r.message;
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const double rate = m.env_steps() / std::max(1e-9, wall);
-      const double eta = rate > 0 ? (cfg.ppo().total_steps() - m.env_steps()) / rate : 0;
-      std::fprintf(stderr, "%supdate %lu  env steps %ld/%ld  %.0f steps/s  return %.2f  success %.2f  H_mu %.3f  actors %u  ETA %.0f s%s",
-                   tty ? "\r" : "", static_cast<unsigned long>(m.update()), static_cast<long>(m.env_steps()),
-                   static_cast<long>(cfg.ppo().total_steps()), rate, m.episodes().mean_return(), m.episodes().success_rate(),
-                   m.episodes().mean_final_entropy(), m.actors_alive(), eta, tty ? "   " : "\n");
-    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const auto& r : got) PrintProgress(r.message, cfg.ppo().total_steps(), wall, tty);
   }
-  for (auto& [id, pid] : actors) kill(pid, SIGTERM);
-  for (auto& [id, pid] : actors) {
-    int status = 0;
-    for (int i = 0; i < 100 && waitpid(pid, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(50ms);
-    if (waitpid(pid, &status, WNOHANG) == 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-    }
-  }
-  const int code = WIFEXITED(learner_status) ? WEXITSTATUS(learner_status) : 128 + WTERMSIG(learner_status);
+  children.StopActors();
+  const int status = *learner_status;
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   std::fprintf(stderr, "\nqs-train: learner exited with %d; weights in %s/checkpoints/weights.pb, metrics in %s/metrics.jsonl\n",
                code, run_dir.c_str(), run_dir.c_str());
   return code;

@@ -9,7 +9,9 @@
 //     then to the actors;
 //   * shows one live progress line from the run's TrainingMetrics (env steps, steps/s, updates,
 //     return, success rate, ETA), subscribing like any other DDS reader;
-//   * stops when the learner exits (at the step budget) and returns its exit code.
+//   * stops when the learner exits (at the step budget) and returns its exit code;
+//   * with resume, starts the learner with --resume: the run goes on from its newest checkpoint
+//     (same version counter, schedule and RNG) towards the same ppo.total_steps.
 //   * runs the actors at niceness actor_nice (10): the learner's update is the larger share of
 //     the work and waits for its slowest OpenMP thread, so on shared cores it comes first and
 //     the actors fill the gaps (2 actors on 2 cores: ~340 -> ~390 env steps/s, docs/benchmarks.md).
@@ -31,6 +33,7 @@ struct LaunchOptions {
   int checkpoint_every = 10;
   int max_restarts = 20;
   int actor_nice = 10;         // 0..19
+  bool resume = false;         // the learner continues the run from its newest checkpoint
 };
 
 // Returns the learner's exit code (0 on a completed budget). ConfigError / IoError for bad input.

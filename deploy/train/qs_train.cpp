@@ -13,10 +13,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "actor/env/search_env.h"
-#include "actor/world/scenario.h"
 #include "common/cli.h"
-#include "common/config.h"
+#include "common/config/run_config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 #include "common/host.h"
 #include "common/logging.h"
@@ -25,7 +24,6 @@
 #include "common/transport/transport_flags.h"
 #include "deploy/train/in_process_trainer.h"
 #include "deploy/train/launcher.h"
-#include "learner/ppo/ppo_config.h"
 
 namespace qs {
 namespace {
@@ -53,6 +51,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--envs", "K", "envs per actor (default: ppo.n_envs spread over the actors)");
   cli.AddFlag("--actor-nice", "N", "niceness of the actors (0..19): the learner's update comes first on shared cores", "10");
   cli.AddFlag("--checkpoint-every", "N", "save the weights every N updates", "10");
+  cli.AddSwitch("--resume", "continue run --run from its newest checkpoint, with its saved config unless --config is given");
   cli.AddSwitch("--in-process", "envs, network and PPO in one process, no DDS");
   cli.AddFlag("--threads", "N", "with --in-process: env-stepping threads", std::to_string(cores));
   cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
@@ -63,23 +62,22 @@ int Main(int argc, char** argv) {
     return 0;
   }
   SetupLogging("qs-train", cli.Get("--log-level"));
-  RunConfig cfg = cli.LoadRunConfig();
+  const bool resume = cli.GetSwitch("--resume");
+  RunConfig cfg = resume ? cli.LoadRunConfigToResume() : cli.LoadRunConfig();
   if (cli.Has("--run")) cfg.set_run_id(cli.Get("--run"));
-  cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
+  // A resumed run keeps its budget unless --steps says otherwise.
+  if (!resume || cli.Given("--steps")) cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
   ApplyTransportFlags(cli, cfg.mutable_transport());
   // Refused here, in one line, rather than by the children it would start (whose errors reach
   // the user only through qs-train's own report and their log files).
-  ValidateRunId(cfg.run_id());
-  ResolveScenario(cfg.scenario());
-  ValidateEnv(cfg.env());
-  nn::ValidateNetwork(cfg.network());
-  ValidatePpo(cfg.ppo());
-  ValidateTransport(cfg.transport());
+  ValidateRunConfig(cfg);
   RequireRange("--actors", cli.GetInt("--actors"), 1, 256);  // also: n_envs / actors below
   if (cli.Has("--envs")) RequireRange("--envs", cli.GetInt("--envs"), 1, 1024);
   RequireRange("--checkpoint-every", cli.GetInt("--checkpoint-every"), 1, 1000000);
   RequireRange("--threads", cli.GetInt("--threads"), 1, 256);
 
+  if (resume && !cli.Given("--run")) throw ConfigError("--resume: name the run to continue with --run");
+  if (resume && cli.GetSwitch("--in-process")) throw ConfigError("--resume: not with --in-process (it keeps no checkpoints)");
   if (cli.GetSwitch("--in-process")) {
     pthread_sigmask(SIG_UNBLOCK, &stop, nullptr);  // Ctrl-C ends it; the last checkpoint stays
     TrainerOptions opt;
@@ -95,7 +93,7 @@ int Main(int argc, char** argv) {
                    static_cast<long>(p.total_steps), p.steps_per_s, p.episodes, p.mean_return, p.success_rate,
                    p.final_entropy, eta, tty ? "   " : "\n");
     });
-    std::fprintf(stderr, "\ndone: %s/train.jsonl, %s/checkpoints/weights.pb\n", opt.run_dir.c_str(), opt.run_dir.c_str());
+    std::fprintf(stderr, "\ndone: %s/metrics.jsonl, %s/checkpoints/weights.pb\n", opt.run_dir.c_str(), opt.run_dir.c_str());
     return 0;
   }
   LaunchOptions opt;
@@ -107,6 +105,7 @@ int Main(int argc, char** argv) {
                                          : std::max(1, static_cast<int>((cfg.ppo().n_envs() + opt.actors - 1) / opt.actors));
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
   opt.actor_nice = cli.GetInt("--actor-nice");
+  opt.resume = resume;
   return RunLauncher(opt);
 }
 

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "learner/ppo/rollout_batch.h"
+#include "common/rollout/rollout_batch.h"
 
 namespace qs {
 

@@ -11,7 +11,7 @@
 #include "common/nn/tensor.h"
 #include "common/random.h"
 #include "learner/ppo/gae.h"
-#include "learner/ppo/rollout_batch.h"
+#include "common/rollout/rollout_batch.h"
 
 namespace qs {
 

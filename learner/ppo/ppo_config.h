@@ -1,4 +1,4 @@
-// Range checks for PpoConfig (proto/config.proto) and its conversion into the pieces that use it.
+// Conversions of PpoConfig (proto/config.proto) into the pieces of the learner that use it.
 #pragma once
 
 #include "learner/optim/adam.h"
@@ -8,10 +8,8 @@
 
 namespace qs {
 
-// ConfigError naming the first field out of range, or the fields whose shapes do not fit
-// together (n_steps and minibatch_size multiples of seq_len, the batch a multiple of the
-// minibatch).
-void ValidatePpo(const PpoConfig& cfg);
+// The validation of PpoConfig (ValidatePpo) is in common/config/ppo_config.h, beside the other
+// sections'; these are the conversions into what the learner's parts take.
 
 PpoLossConfig LossConfigFromProto(const PpoConfig& cfg);
 AdamConfig AdamConfigFromProto(const PpoConfig& cfg);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "learner/optim/grad_clip.h"
+#include "common/config/ppo_config.h"
 #include "learner/ppo/ppo_config.h"
 
 namespace qs {

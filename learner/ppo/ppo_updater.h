@@ -21,7 +21,7 @@
 #include "learner/optim/schedule.h"
 #include "learner/ppo/minibatch.h"
 #include "learner/ppo/ppo_loss.h"
-#include "learner/ppo/rollout_batch.h"
+#include "common/rollout/rollout_batch.h"
 #include "proto/config.pb.h"
 
 namespace qs {

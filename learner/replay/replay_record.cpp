@@ -8,7 +8,7 @@
 #include "common/error.h"
 #include "common/nn/network_config.h"
 #include "common/transport/reader.h"
-#include "learner/ppo/rollout_chunk.h"
+#include "common/rollout/rollout_chunk.h"
 #include "learner/replay/rollout_store.h"
 #include "proto/episode.pb.h"
 

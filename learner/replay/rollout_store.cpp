@@ -6,7 +6,7 @@
 #include <ctime>
 #include <filesystem>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 #include "common/io/record_file.h"
 #include "proto/rollout_record.pb.h"
@@ -32,8 +32,6 @@ std::string UtcStamp() {
 }
 
 }  // namespace
-
-void ValidateStorage(const StorageConfig& storage) { RequireRange("storage.rotate_mb", storage.rotate_mb(), 1, 65536); }
 
 RolloutStore::RolloutStore(RolloutStoreOptions options) : opt_(std::move(options)) {
   status_.set_enabled(true);

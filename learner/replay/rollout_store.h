@@ -37,9 +37,6 @@ class RecordWriter;
 
 constexpr const char* kRolloutFileSuffix = ".qsr";
 
-// ConfigError naming the field: storage.rotate_mb in 1 .. 65536.
-void ValidateStorage(const StorageConfig& storage);
-
 struct RolloutStoreOptions {
   std::string dir;                  // created on the first record
   uint64_t rotate_bytes = 256ull << 20;

@@ -49,10 +49,13 @@ class LearnerService {
  public:
   // ConfigError for a bad config; IoError if the run folder cannot be written.
   LearnerService(const LearnerOptions& options, Participant* participant);
-  // Returns the number of updates done.
+  ~LearnerService();
+  // Returns the number of updates done, once everything is saved. The caller ends the process
+  // (qs-learner bounds the DDS teardown with ExitAfter); the service itself never exits it.
   int64_t Run();
 
  private:
+  struct Loop;
   LearnerOptions opt_;
   Participant* participant_;
 };

@@ -2,10 +2,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "actor/env/search_env.h"
-#include "actor/world/scenario.h"
 #include "common/cli.h"
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/logging.h"
 #include "common/transport/signal_shutdown.h"
 #include "common/transport/transport_flags.h"
@@ -35,35 +33,20 @@ int Main(int argc, char** argv) {
   }
   SetupLogging("learner", cli.Get("--log-level"));
   LearnerOptions opt;
-  opt.config = cli.LoadRunConfig();
+  opt.resume = cli.GetSwitch("--resume");
+  opt.config = opt.resume ? cli.LoadRunConfigToResume() : cli.LoadRunConfig();
   if (cli.Has("--run")) opt.config.set_run_id(cli.Get("--run"));
   if (cli.Has("--steps")) opt.config.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
   ApplyTransportFlags(cli, opt.config.mutable_transport());
   opt.run_dir = cli.Get("--runs-dir") + "/" + opt.config.run_id();
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
   opt.keep_checkpoints = cli.GetInt("--keep-checkpoints");
-  opt.resume = cli.GetSwitch("--resume");
   opt.from_replay = cli.GetSwitch("--from-replay");
-  if (opt.resume) {
-    // The run's own saved config, unless the command line gives one: resuming continues the same run.
-    const std::string saved = cli.Get("--runs-dir") + "/" + opt.config.run_id() + "/config.pbtxt";
-    if (cli.GetAll("--config").empty() && std::filesystem::exists(saved)) {
-      RunConfig from_run;
-      LoadConfigFile(saved, &from_run);
-      ApplyOverrides(cli.GetAll("--set"), &from_run);
-      if (cli.Has("--steps")) from_run.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
-      ApplyTransportFlags(cli, from_run.mutable_transport());
-      opt.config = from_run;
-    }
-  }
-  // The actors build worlds and envs from the config this learner publishes, and refuse one
-  // that does not validate (actor_input.h): refuse it here, before anyone waits on it.
-  ResolveScenario(opt.config.scenario());
-  ValidateEnv(opt.config.env());
   LearnerService service(opt, nullptr);  // validates before any DDS entity exists
   Participant participant(opt.config.transport(), "qs-learner");
   signals.Attach(&participant);
   LearnerService(opt, &participant).Run();
+  ExitAfter(std::chrono::seconds(5), 0);  // everything is saved; the DDS teardown must not hang us
   return 0;
 }
 

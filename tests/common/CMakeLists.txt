@@ -1,4 +1,4 @@
-qs_add_test(test_common_config config_test.cpp random_test.cpp)
+qs_add_test(test_common_config config_test.cpp random_test.cpp run_config_test.cpp)
 target_link_libraries(test_common_config PRIVATE qs_common)
 qs_add_test(test_common_stats stats_test.cpp)
 target_link_libraries(test_common_stats PRIVATE qs_common)

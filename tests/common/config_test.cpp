@@ -1,4 +1,4 @@
-#include "common/config.h"
+#include "common/config/text_config.h"
 
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "proto/config.pb.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -73,7 +74,8 @@ TEST(ConfigTest, OverrideErrorsNameTheKey) {
 }
 
 TEST(ConfigTest, LoadsFileAndReportsMissingFile) {
-  const auto path = std::filesystem::temp_directory_path() / "qs_config_test.pbtxt";
+  const testing::TempDir tmp;
+  const std::filesystem::path path = tmp / "config.pbtxt";
   {
     std::ofstream out(path);
     out << "env { max_steps: 100 }\n";

@@ -35,7 +35,11 @@ file(READ ${QS_ROOT}/deploy/cyclonedds-multihost.xml QS_PROFILE_MULTIHOST)
 configure_file(${QS_ROOT}/common/transport/builtin_profiles.cpp.in ${CMAKE_BINARY_DIR}/builtin_profiles.cpp @ONLY)
 
 add_library(qs_fuzz_parsers STATIC ${pb_sources} ${CMAKE_BINARY_DIR}/builtin_profiles.cpp
-  ${QS_ROOT}/common/config.cpp
+  ${QS_ROOT}/common/config/text_config.cpp
+  ${QS_ROOT}/common/config/scenario.cpp
+  ${QS_ROOT}/common/config/env_config.cpp
+  ${QS_ROOT}/common/config/storage_config.cpp
+  ${QS_ROOT}/common/config/run_config.cpp
   ${QS_ROOT}/common/io/crc32c.cpp
   ${QS_ROOT}/common/io/posix_file.cpp
   ${QS_ROOT}/common/io/record_file.cpp
@@ -45,9 +49,9 @@ add_library(qs_fuzz_parsers STATIC ${pb_sources} ${CMAKE_BINARY_DIR}/builtin_pro
   ${QS_ROOT}/common/nn/weights_io.cpp
   ${QS_ROOT}/common/transport/envelope_cdr.cpp
   ${QS_ROOT}/common/transport/transport_config.cpp
-  ${QS_ROOT}/learner/ppo/ppo_config.cpp
-  ${QS_ROOT}/learner/ppo/rollout_batch.cpp
-  ${QS_ROOT}/learner/ppo/rollout_chunk.cpp)
+  ${QS_ROOT}/common/config/ppo_config.cpp
+  ${QS_ROOT}/common/rollout/rollout_batch.cpp
+  ${QS_ROOT}/common/rollout/rollout_chunk.cpp)
 target_include_directories(qs_fuzz_parsers PUBLIC ${QS_ROOT} ${CMAKE_BINARY_DIR})
 target_link_libraries(qs_fuzz_parsers PUBLIC protobuf::libprotobuf Eigen3::Eigen)
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 
 #include "common/transport/envelope_cdr.h"
-#include "learner/ppo/rollout_chunk.h"
+#include "common/rollout/rollout_chunk.h"
 #include "proto/config.pb.h"
 #include "proto/episode.pb.h"
 #include "proto/metrics.pb.h"

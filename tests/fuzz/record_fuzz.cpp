@@ -2,8 +2,6 @@
 // reader must return only records whose CRCs hold, report the rest, and never allocate more than
 // its max_record_bytes (bounded here to 1 MiB, as -rss_limit_mb checks). Each good record is
 // also parsed as the rollout store's RolloutRecord.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -12,10 +10,12 @@
 #include "common/error.h"
 #include "common/io/record_file.h"
 #include "proto/rollout_record.pb.h"
+#include "tests/temp_dir.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  // One file per fuzzing process, rewritten for each input.
-  static const std::string path = "/tmp/qs_record_fuzz_" + std::to_string(getpid()) + ".rec";
+  // One file per fuzzing process, rewritten for each input, in a folder removed at exit.
+  static const qs::testing::TempDir dir;
+  static const std::string path = dir / "input.rec";
   FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return 0;
   if (size > 0) std::fwrite(data, 1, size, f);

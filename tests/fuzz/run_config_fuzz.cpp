@@ -5,11 +5,9 @@
 #include <cstdint>
 #include <string>
 
-#include "common/config.h"
+#include "common/config/run_config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
-#include "common/nn/network_config.h"
-#include "common/transport/transport_config.h"
-#include "learner/ppo/ppo_config.h"
 #include "proto/config.pb.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -21,10 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     qs::ParseTextConfig(text, "fuzz.pbtxt", &cfg);
     qs::ApplyOverride(assignment, &cfg);
-    qs::ValidateRunId(cfg.run_id());
-    qs::ValidateTransport(cfg.transport());
-    qs::ValidatePpo(cfg.ppo());
-    qs::nn::ValidateNetwork(cfg.network());
+    qs::ValidateRunConfig(cfg);
     (void)qs::ToTextConfig(cfg);
   } catch (const qs::ConfigError&) {
   }

@@ -43,7 +43,7 @@ add_dependencies(test_run_isolation qs-learner qs-actor)
 # The rollout store with real processes (record, stats, publish into a --from-replay learner,
 # render, disk full) and kill -9 of the learner mid-update: 1-15 s each on two loaded cores.
 qs_add_test(test_replay_integration replay_test.cpp learner_crash_test.cpp PROPERTIES LABELS integration TIMEOUT 240)
-target_link_libraries(test_replay_integration PRIVATE qs_replay)
+target_link_libraries(test_replay_integration PRIVATE qs_replay_render)
 target_compile_definitions(test_replay_integration PRIVATE QS_LEARNER_BIN="$<TARGET_FILE:qs-learner>"
                                                            QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>"
                                                            QS_REPLAY_BIN="$<TARGET_FILE:qs-replay>")

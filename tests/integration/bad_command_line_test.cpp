@@ -1,9 +1,7 @@
 // Every binary, given a bad flag, value or config field, exits non-zero with ONE line on stderr
 // that names the flag or field (docs/design.md §3 "Bad input"; common/cli.h RunMain). Real
 // binaries, each started as a user would; one that does not refuse within 30 s fails the test.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <filesystem>
@@ -14,6 +12,7 @@
 
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -29,13 +28,10 @@ struct Case {
 class BadCommandLineTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("qs_badcli_" + std::to_string(getpid()));
-    fs::create_directories(dir_);
     std::ofstream(dir_ / "unknown_field.pbtxt") << "ppo { seq_len: 16 bogus_field: 3 }\n";
     std::ofstream(dir_ / "out_of_range.pbtxt") << "ppo { seq_len: -4 }\n";
     std::ofstream(dir_ / "syntax.pbtxt") << "ppo { seq_len: 16\n";
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // Runs c.argv with stdout to /dev/null and stderr to a file; checks the exit and the line.
   void Check(const Case& c) {
@@ -43,16 +39,8 @@ class BadCommandLineTest : public ::testing::Test {
     for (const auto& a : c.argv) cmd += a + " ";
     SCOPED_TRACE(cmd);
     const std::string err_path = (dir_ / "stderr").string();
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<char*> args;
-    for (const auto& a : c.argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
     pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
+    ASSERT_NO_THROW(pid = testing::SpawnStderrTo(c.argv, err_path));
     const int status = testing::WaitExit(pid, 30s);
     if (status == -1) {
       kill(pid, SIGKILL);
@@ -85,7 +73,8 @@ class BadCommandLineTest : public ::testing::Test {
     return cases;
   }
 
-  fs::path dir_;
+  const testing::TempDir tmp_;
+  const fs::path dir_{tmp_.path()};
   const std::string domain_ = std::to_string(testing::DomainAt(23));
 };
 

@@ -4,12 +4,13 @@
 
 #include <filesystem>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/nn/network_config.h"
 #include "common/transport/writer.h"
-#include "learner/ppo/rollout_chunk.h"
+#include "common/rollout/rollout_chunk.h"
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -17,16 +18,15 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
+// Made before a test's KillChildrenOnExit, so that its folder outlives the test's processes.
 struct TinyRun {
+  testing::TempDir tmp;
   fs::path dir;
   uint32_t domain;
   std::string run;
   fs::path config;
   TinyRun(const std::string& name, uint32_t offset, int64_t total_steps)
-      : dir(fs::temp_directory_path() / ("qs_faults_" + name + "_" + std::to_string(getpid()))),
-        domain(testing::DomainAt(offset)), run(name), config(dir / "tiny.pbtxt") {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+      : dir(tmp.path()), domain(testing::DomainAt(offset)), run(name), config(dir / "tiny.pbtxt") {
     std::ofstream(config) << testing::TinyRunConfig(run, domain, total_steps);
   }
   pid_t Learner() const {
@@ -107,7 +107,6 @@ TEST(FaultsTest, StaleChunksFromASlowActorAreDroppedAndTrainingIsUnaffected) {
   EXPECT_EQ(m.back().dropped().bad_shape() + m.back().dropped().non_finite() + m.back().dropped().unparsable(), 0u);
   std::cout << "[ figures  ] " << sent << " stale chunks sent over updates " << first << ".." << m.back().update()
             << "; dropped.stale = " << m.back().dropped().stale() << "\n";
-  fs::remove_all(r.dir);
 }
 
 // Every actor stops for 30 s: the learner waits on its DDS waitsets (under 5 % of one core over
@@ -148,7 +147,6 @@ TEST(FaultsTest, LearnerIdlesWithoutActorsAndContinuesWhenTheyReturn) {
   ASSERT_FALSE(m.empty());
   EXPECT_EQ(m.back().update(), static_cast<uint64_t>(kUpdates));
   EXPECT_EQ(m.back().env_steps(), 64 * kUpdates);
-  fs::remove_all(r.dir);
 }
 
 }  // namespace

@@ -10,16 +10,17 @@
 #include <random>
 #include <sstream>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
 #include "common/transport/writer.h"
-#include "learner/ppo/rollout_chunk.h"
+#include "common/rollout/rollout_chunk.h"
 #include "learner/service/side_input.h"
 #include "proto/episode.pb.h"
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -75,9 +76,8 @@ void Publish(EnvelopeWriter& w, const std::vector<Bytes>& payloads) {
 TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
   const uint32_t domain = testing::DomainAt(22);
   const std::string run = "hostile";
-  const fs::path dir = fs::temp_directory_path() / ("qs_hostile_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp;
+  const fs::path dir(tmp.path());
   testing::KillChildrenOnExit children;  // a failed ASSERT leaves no process behind
   std::ofstream(dir / "tiny.pbtxt") << testing::TinyRunConfig(run, domain, 64 * 100000);
   RunConfig cfg;
@@ -327,7 +327,6 @@ TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
                       ", \"status_wrong_run\": " + std::to_string(want_side.status_wrong_run())),
             std::string::npos)
       << last;
-  fs::remove_all(dir);
 }
 
 }  // namespace

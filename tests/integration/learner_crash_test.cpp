@@ -14,6 +14,7 @@
 #include "learner/checkpoint_store.h"
 #include "learner/replay/rollout_files.h"
 #include "tests/integration/process.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -44,9 +45,8 @@ std::map<ChunkKey, int> Keys(const std::vector<std::string>& files) {
 }
 
 TEST(LearnerCrashTest, KilledMidUpdateItResumesFromAnIntactCheckpointAndNoChunkIsAcceptedTwice) {
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_crash_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp;
+  const fs::path dir(tmp.path());
   const uint32_t domain = CrashDomain();
   const std::string run = "it-crash", D = std::to_string(domain);
   testing::KillChildrenOnExit children;
@@ -141,7 +141,6 @@ TEST(LearnerCrashTest, KilledMidUpdateItResumesFromAnIntactCheckpointAndNoChunkI
     const uint64_t before_max = last_before[{std::get<0>(key), std::get<1>(key)}];
     EXPECT_GT(std::get<2>(key), before_max);
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -10,7 +10,6 @@
 #pragma once
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,7 +20,7 @@
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "tests/integration/process.h"  // RunTool
 
 namespace qs::testing {
 
@@ -37,39 +36,6 @@ inline std::string FindTool(const std::string& tool) {
     if (access(p.c_str(), X_OK) == 0) return p.string();
   }
   return "";
-}
-
-// Runs argv (argv[0] an absolute path) to completion; returns its exit code (-1 if it could not
-// start or died of a signal); stdout and stderr together go to *output when given.
-inline int RunTool(const std::vector<std::string>& argv, std::string* output = nullptr) {
-  int fds[2];
-  if (pipe(fds) != 0) return -1;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  std::string out;
-  char buf[4096];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) != 0;) {
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) break;
-    out.append(buf, static_cast<size_t>(n));
-  }
-  close(fds[0]);
-  if (output) *output = out;
-  if (rc != 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 // A LAN of namespaces, torn down by the destructor (processes still inside are SIGKILLed first,

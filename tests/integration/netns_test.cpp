@@ -22,6 +22,7 @@
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
 #include "tests/integration/service_logs.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -77,9 +78,8 @@ TEST(NetnsTest, ThreeHostsTrainAndACutActorRejoins) {
   std::string why;
   const auto lan = testing::NetnsLan::Create(testing::NetnsPrefix("cut"), 3, &why);
   if (!lan) GTEST_SKIP() << "three-namespace test skipped: " << why;
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_netns_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const fs::path dir(tmp.path());
   const std::string run = "it-netns-" + std::to_string(getpid());
   // Declared after lan, so destroyed first: the test's own processes, then the namespaces.
   testing::KillChildrenOnExit children;
@@ -195,7 +195,6 @@ TEST(NetnsTest, ThreeHostsTrainAndACutActorRejoins) {
       static_cast<unsigned long>(testing::JsonNumber(last, "lost").value_or(0)));
   RecordProperty("updates_during_cut", static_cast<int>(updates_during_cut));
   RecordProperty("rejoin_ms", static_cast<int>(Seconds(t_rejoined - t_up) * 1000));
-  fs::remove_all(dir);
 }
 
 }  // namespace

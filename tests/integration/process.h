@@ -1,12 +1,16 @@
-// Child processes for the integration tests: real binaries, real sockets.
+// Child processes for the tests: real binaries, real sockets, each started through
+// common/process.h (SpawnLogged, SpawnWithOutput).
 #pragma once
 
+#include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
-#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -14,6 +18,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/error.h"
 #include "common/process.h"
 
 namespace qs::testing {
@@ -23,16 +28,58 @@ inline pid_t Spawn(const std::vector<std::string>& argv, const std::string& log_
   return SpawnLogged(argv, log_path);
 }
 
-// Runs a shell command, returns its exit status and stdout + stderr.
-inline int Shell(const std::string& cmd, std::string* out) {
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  char buf[4096];
-  out->clear();
-  for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out->append(buf, n);
-  const int st = pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+// Starts argv[0] with argv, its stdout to /dev/null and its stderr to err_path (truncated): what
+// a program says on stderr alone. Returns the pid; IoError if it cannot be started.
+inline pid_t SpawnStderrTo(const std::vector<std::string>& argv, const std::string& err_path) {
+  const int out = open("/dev/null", O_WRONLY | O_CLOEXEC);
+  const int err = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  auto close_both = [&] {
+    if (out >= 0) close(out);
+    if (err >= 0) close(err);
+  };
+  if (out < 0 || err < 0) {
+    close_both();
+    throw IoError("cannot open /dev/null or " + err_path);
+  }
+  try {
+    const pid_t pid = SpawnWithOutput(argv, out, err);
+    close_both();
+    return pid;
+  } catch (...) {
+    close_both();
+    throw;
+  }
 }
+
+// Runs argv (argv[0] a path) to completion; returns its exit code (-1 if it could not start or
+// died of a signal); stdout and stderr together go to *output when given.
+inline int RunTool(const std::vector<std::string>& argv, std::string* output = nullptr) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return -1;
+  pid_t pid = -1;
+  try {
+    pid = SpawnWithOutput(argv, fds[1], fds[1]);
+  } catch (const IoError&) {
+  }
+  close(fds[1]);
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    out.append(buf, static_cast<size_t>(n));
+  }
+  close(fds[0]);
+  if (output) *output = out;
+  if (pid < 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Runs a shell command, returns its exit status and stdout + stderr.
+inline int Shell(const std::string& cmd, std::string* out) { return RunTool({"/bin/sh", "-c", cmd}, out); }
 
 // Waits up to timeout for pid to exit; returns its wait status, or -1 on timeout (still running).
 inline int WaitExit(pid_t pid, std::chrono::milliseconds timeout) {
@@ -98,6 +145,74 @@ struct KillChildrenOnExit {
       waitpid(p, &status, 0);
     }
   }
+};
+
+// A helper program whose stdout a test reads line by line while it runs (through a pipe; its
+// stderr is the test's own). SIGKILLed and reaped if still running when the object goes away.
+class ChildProcess {
+ public:
+  explicit ChildProcess(const std::vector<std::string>& argv) {
+    int fds[2];
+    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+    try {
+      pid_ = SpawnWithOutput(argv, fds[1], -1);
+    } catch (...) {
+      close(fds[0]);
+      close(fds[1]);
+      throw;
+    }
+    close(fds[1]);
+    out_fd_ = fds[0];
+  }
+  ~ChildProcess() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (out_fd_ >= 0) close(out_fd_);
+  }
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+
+  // Reads stdout until a full line arrives (returned without '\n') or the timeout passes ("").
+  std::string ReadLine(std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (true) {
+      const size_t nl = buffer_.find('\n');
+      if (nl != std::string::npos) {
+        std::string line = buffer_.substr(0, nl);
+        buffer_.erase(0, nl + 1);
+        return line;
+      }
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return "";
+      pollfd p{out_fd_, POLLIN, 0};
+      if (poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
+      char chunk[4096];
+      const ssize_t n = read(out_fd_, chunk, sizeof chunk);
+      if (n <= 0) return "";  // closed: the child exited
+      buffer_.append(chunk, static_cast<size_t>(n));
+    }
+  }
+
+  // Exit status (WEXITSTATUS) or -1 if it did not exit within the timeout / died of a signal.
+  int Wait(std::chrono::milliseconds timeout) {
+    const int status = WaitExit(pid_, timeout);
+    if (status == -1) return -1;
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  void Kill() {
+    if (pid_ > 0) kill(pid_, SIGKILL);
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int out_fd_ = -1;
+  std::string buffer_;
 };
 
 }  // namespace qs::testing

@@ -18,6 +18,7 @@
 #include "learner/replay/replay_stats.h"
 #include "learner/replay/rollout_files.h"
 #include "tests/integration/process.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -65,9 +66,8 @@ bool WaitForText(const fs::path& log, const std::string& text, std::chrono::seco
 }
 
 TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_replay_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp;
+  const fs::path dir(tmp.path());
   const uint32_t domain = ReplayDomain(10);
   const std::string run = "it-replay", run2 = "it-replay-2", D = std::to_string(domain);
   testing::KillChildrenOnExit children;
@@ -193,11 +193,11 @@ TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
                   &out),
             1);
   EXPECT_NE(out.find("qs-replay: episode 7/7/7: no stored step"), std::string::npos) << out;
-  fs::remove_all(dir);
 }
 
 // Starts argv with its rollouts folder on a tmpfs of tmpfs_size, in a private mount namespace
 // (so the mount is the child's alone). Returns the pid, or -1 if the namespace cannot be made.
+// fork and exec, not common/process.h: the child must unshare and mount before it execs.
 pid_t SpawnWithSmallDisk(const std::vector<std::string>& argv, const std::string& log, const std::string& mount_at,
                          const std::string& tmpfs_size, std::string* why) {
   std::vector<char*> args;
@@ -240,8 +240,8 @@ pid_t SpawnWithSmallDisk(const std::vector<std::string>& argv, const std::string
 }
 
 TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_full_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const testing::TempDir tmp;
+  const fs::path dir(tmp.path());
   const uint32_t domain = ReplayDomain(11);
   const std::string run = "it-disk-full", D = std::to_string(domain);
   testing::KillChildrenOnExit children;
@@ -272,13 +272,11 @@ TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
   size_t logged = 0;
   for (size_t at = 0; (at = log.find("rollout recording stopped", at)) != std::string::npos; ++at) ++logged;
   EXPECT_EQ(logged, 1u) << log;
-  fs::remove_all(dir);
 }
 
 TEST(ReplayTest, RecordRolloutsFalseRecordsNothing) {
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_norec_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp;
+  const fs::path dir(tmp.path());
   const uint32_t domain = ReplayDomain(13);
   const std::string run = "it-no-recording", D = std::to_string(domain);
   testing::KillChildrenOnExit children;
@@ -296,7 +294,6 @@ TEST(ReplayTest, RecordRolloutsFalseRecordsNothing) {
   EXPECT_NE(metrics[0].find("\"recording\": {\"enabled\": false, \"active\": false, \"chunks\": 0,"), std::string::npos)
       << metrics[0];
   EXPECT_FALSE(fs::exists(dir / "runs" / run / "rollouts"));
-  fs::remove_all(dir);
 }
 
 }  // namespace

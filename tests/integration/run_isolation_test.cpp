@@ -22,6 +22,7 @@
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
 #include "tests/integration/service_logs.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -60,9 +61,8 @@ std::map<uint64_t, uint32_t> PublishedWeights(const fs::path& run_dir, const std
 }
 
 TEST(RunIsolationTest, TwoRunsOnOneDomainNeverSeeEachOther) {
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_isolation_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const fs::path dir(tmp.path());
   const uint32_t domain = testing::DomainAt(30);  // offsets 30..39: this suite's
   const std::string pid = std::to_string(getpid());
   const TestRun runs[2] = {{"iso-a-" + pid, 1, 3}, {"iso-b-" + pid, 2, 7}};
@@ -155,7 +155,6 @@ TEST(RunIsolationTest, TwoRunsOnOneDomainNeverSeeEachOther) {
     std::printf("[ isolation ] %s: %zu updates, actor %u acted with %d weight versions, all its learner's\n",
                 r.id.c_str(), lines.size(), r.actor_id, acted);
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "proto/metrics.pb.h"
 #include "proto/status.pb.h"
 #include "tests/integration/process.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -40,9 +41,8 @@ std::string TinyConfig(const std::string& run, uint32_t domain) {
 }
 
 TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const fs::path dir(tmp.path());
   const uint32_t domain = TestDomain();
   const std::string run = "it-three-updates-" + std::to_string(getpid());
   testing::KillOnExit cleanup{{"--run " + run + " ", dir.string()}};
@@ -124,7 +124,6 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
   int lines = 0;
   for (std::string line; std::getline(jsonl, line);) ++lines;
   EXPECT_EQ(lines, 3);
-  fs::remove_all(dir);
 }
 
 }  // namespace
@@ -143,9 +142,8 @@ std::string ReadFile(const std::filesystem::path& p) {
 TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   namespace fs = std::filesystem;
   using namespace std::chrono_literals;
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_train_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const fs::path dir(tmp.path());
   const uint32_t domain = TestDomain() + 1;
   const std::string run = "it-supervised-" + std::to_string(getpid());
   testing::KillOnExit cleanup{{"--run " + run + " ", dir.string()}};
@@ -198,7 +196,6 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   ASSERT_NE(monitor_status, -1);
   EXPECT_TRUE(WIFEXITED(monitor_status) && WEXITSTATUS(monitor_status) == 0) << ReadFile(dir / "monitor.log");
   EXPECT_NE(ReadFile(dir / "monitor.log").find("\"topic\": \"qs/metrics\""), std::string::npos);
-  fs::remove_all(dir);
 }
 
 }  // namespace
@@ -212,9 +209,8 @@ namespace {
 TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   namespace fs = std::filesystem;
   using namespace std::chrono_literals;
-  const fs::path dir = fs::temp_directory_path() / ("qs_it_resume_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const fs::path dir(tmp.path());
   const uint32_t domain = TestDomain() + 2;
   const std::string run = "it-resume-" + std::to_string(getpid());
   testing::KillOnExit cleanup{{"--run " + run + " ", dir.string()}};
@@ -290,7 +286,6 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   const int status3 = testing::WaitExit(learner, 60s);
   EXPECT_TRUE(status3 != -1 && WIFEXITED(status3) && WEXITSTATUS(status3) == 0) << "see " << dir;
   testing::Stop(actor);
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -13,8 +13,10 @@
 
 #include "common/error.h"
 #include "common/nn/network_config.h"
-#include "tests/common/io/temp_dir.h"
-#include "tests/learner/toy_rollout.h"
+#include "actor/env/batched_env.h"
+#include "actor/service/rollout_collector.h"
+#include "tests/learner/cue_memory_env.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -59,14 +61,14 @@ struct Learner {
 // Rollouts from a toy env, independent of the learners being compared.
 struct Rollouts {
   nn::PolicyNet actor_net;
-  testing::CueMemoryEnv env{8, 4, 1};
-  testing::ToyActor actor{8, 16};
-  Rng rng{2};
-  explicit Rollouts(const RunConfig& run) : actor_net(nn::FromProto(run.network())) {}
+  BatchedEnv env{[] { return std::make_unique<testing::CueMemoryEnv>(4, 36); }, 8, 1, 0};
+  RolloutCollector collector;
+  std::vector<FinishedEpisode> finished;
+  explicit Rollouts(const RunConfig& run) : actor_net(nn::FromProto(run.network())), collector(&env, &actor_net, 2) {}
   RolloutBatch Next() {
     RolloutBatch b;
     b.Allocate(8, 16, 8, 36, 9, 16);
-    testing::CollectRollout(actor_net, env, actor, rng, false, &b);
+    collector.Collect(&b, &finished);
     return b;
   }
 };

@@ -1,57 +1,79 @@
-// A task that needs memory, for the PPO+LSTM test: a cue shown only on an episode's first step
-// decides which action is rewarded on its last step.
+// A task that needs memory, for the PPO + LSTM tests: a cue shown only on the first step of a
+// cycle of `horizon` steps decides which action is rewarded on its last step. An Env (actor/env/env.h),
+// so it runs through the production RolloutCollector and BatchedEnv, as training does.
 //
-// Episode of `horizon` steps. The action vector (the observation the test uses; images are
-// blank) holds, at step 0 only, a one-hot cue c in {0, 1} at index c; at every step index 8 is
-// the time remaining, so a policy always knows when the decision step is, but only memory can
-// tell it the cue. On the last step the reward is 1 if the action is c, else 0; no other step is
-// rewarded; the episode then terminates. A memoryless policy earns at most 0.5 per episode, a
-// policy with memory 1.
+// The images are blank (image_size x image_size zeros). The action vector holds, at step 0 of
+// a cycle only, a one-hot cue c in {0, 1} at index c; at every step index 8 is the time remaining
+// 1 - t / horizon, so a policy always knows when the decision step is, but only memory can tell
+// it the cue. On the last step the reward is 1 if the action is c, else 0; no other step is
+// rewarded. A memoryless policy earns at most 0.5 per cycle, a policy with memory 1.
+//
+// Normally a cycle is one episode (terminated on its last step). With memoryless, every step
+// terminates an episode of its own while the cycle goes on across the resets, so the collector
+// and the learner zero the LSTM state before every step: the same network without memory.
 #pragma once
 
 #include <cstdint>
-#include <vector>
+#include <stdexcept>
 
+#include "actor/env/env.h"
 #include "common/random.h"
 
 namespace qs::testing {
 
-class CueMemoryEnv {
+class CueMemoryEnv : public Env {
  public:
-  static constexpr int kVectorSize = 9;
+  static constexpr int kTimeIndex = 8;  // of the action vector
 
-  CueMemoryEnv(int num_envs, int horizon, uint64_t seed) : horizon_(horizon), rng_(seed), t_(num_envs), cue_(num_envs) {
-    for (int e = 0; e < num_envs; ++e) Reset(e);
+  CueMemoryEnv(int horizon, int image_size, bool memoryless = false)
+      : horizon_(horizon), memoryless_(memoryless) {
+    obs_.Resize(image_size);
   }
-  int size() const { return static_cast<int>(t_.size()); }
 
-  // av [9]: env e's current observation.
-  void Observe(int e, float* av) const {
-    for (int j = 0; j < kVectorSize; ++j) av[j] = 0;
-    if (t_[e] == 0) av[cue_[e]] = 1;
-    av[8] = 1.0f - static_cast<float>(t_[e]) / horizon_;
+  const Observation& Reset(uint64_t seed) override {
+    if (!memoryless_) t_ = 0;                                // every episode is one cycle
+    if (t_ == 0) cue_ = static_cast<int>(Rng(seed).Below(2));  // a new cycle
+    steps_ = 0;
+    done_ = false;
+    Observe();
+    return obs_;
   }
-  // Steps env e; resets it when the episode ends (terminated is then true).
-  float Step(int e, int action, bool* terminated) {
-    float reward = 0;
-    *terminated = t_[e] == horizon_ - 1;
-    if (*terminated) {
-      reward = action == cue_[e] ? 1.0f : 0.0f;
-      Reset(e);
-    } else {
-      ++t_[e];
-    }
-    return reward;
+
+  StepResult Step(int action) override {
+    if (done_) throw std::logic_error("CueMemoryEnv::Step after the episode ended");
+    StepResult r;
+    const bool last = t_ == horizon_ - 1;
+    r.reward = last && action == cue_ ? 1.0f : 0.0f;
+    t_ = last ? 0 : t_ + 1;
+    r.terminated = done_ = last || memoryless_;
+    r.info.step = ++steps_;
+    Observe();
+    r.observation = &obs_;
+    return r;
+  }
+
+  const Observation& observation() const override { return obs_; }
+  const Pose& pose() const override { return pose_; }
+  int step_count() const override { return steps_; }
+
+  // True if row r of a batch this env filled is a decision step (its time remaining is 1 / horizon).
+  static bool IsDecisionStep(const float* action_vector, int horizon) {
+    return action_vector[kTimeIndex] == 1.0f - static_cast<float>(horizon - 1) / horizon;
   }
 
  private:
-  void Reset(int e) {
-    t_[e] = 0;
-    cue_[e] = static_cast<int>(rng_.Below(2));
+  void Observe() {
+    obs_.action_vector.fill(0.0f);
+    if (t_ == 0) obs_.action_vector[cue_] = 1.0f;
+    obs_.action_vector[kTimeIndex] = 1.0f - static_cast<float>(t_) / horizon_;
   }
+
   int horizon_;
-  Rng rng_;
-  std::vector<int> t_, cue_;
+  bool memoryless_;
+  int t_ = 0, cue_ = 0, steps_ = 0;
+  bool done_ = true;
+  Observation obs_;
+  Pose pose_;
 };
 
 }  // namespace qs::testing

@@ -18,10 +18,10 @@
 namespace qs {
 namespace {
 
-using nn::testing::TensorFile;
+using testing::TensorFile;
 
 const TensorFile& Golden() {
-  static const TensorFile file = nn::testing::ReadTensorFile(std::string(QS_SOURCE_DIR) +
+  static const TensorFile file = testing::ReadTensorFile(std::string(QS_SOURCE_DIR) +
                                                              "/tests/reference/golden_policy.bin");
   return file;
 }

@@ -1,13 +1,17 @@
 // PPO + LSTM learns a task that needs memory (CueMemoryEnv: the cue is visible only on the first
 // of 4 steps and decides the rewarded action on the last), within a bounded number of updates;
 // the same network with its state zeroed before every step (a feed-forward policy) cannot get
-// past the 0.5 a memoryless policy is limited to.
+// past the 0.5 a memoryless policy is limited to. Experience comes from the production
+// RolloutCollector over a BatchedEnv of CueMemoryEnvs, as in training.
 #include <gtest/gtest.h>
 
-#include <numeric>
+#include <algorithm>
+#include <memory>
 
+#include "actor/env/batched_env.h"
+#include "actor/service/rollout_collector.h"
 #include "learner/ppo/ppo_updater.h"
-#include "tests/learner/toy_rollout.h"
+#include "tests/learner/cue_memory_env.h"
 
 namespace qs {
 namespace {
@@ -40,15 +44,25 @@ Result Train(bool feed_forward, int max_updates) {
   pc.set_gamma(0.9f);
   pc.set_seed(4);
   PpoUpdater updater(pc, &net);
-  testing::CueMemoryEnv env(envs, 4, 5);
-  testing::ToyActor actor(envs, nc.lstm_hidden);
-  Rng rng(6);
+  constexpr int kHorizon = 4;
+  BatchedEnv env([&] { return std::make_unique<testing::CueMemoryEnv>(kHorizon, 36, feed_forward); }, envs, 5, 0);
+  RolloutCollector collector(&env, &net, 6);
   RolloutBatch batch;
-  batch.Allocate(envs, steps, seq_len, nc.image_size, 9, nc.lstm_hidden);
+  batch.Allocate(envs, steps, seq_len, nc.image_size, 9, nc.state_size());
+  std::vector<FinishedEpisode> finished;
   Result r;
   for (int u = 0; u < max_updates; ++u) {
-    const std::vector<float> rewards = testing::CollectRollout(net, env, actor, rng, feed_forward, &batch);
-    r.final_mean = std::accumulate(rewards.begin(), rewards.end(), 0.0) / rewards.size();
+    finished.clear();
+    collector.Collect(&batch, &finished);
+    // The mean reward of the batch's decision steps (the only rewarded ones).
+    double sum = 0;
+    int n = 0;
+    for (int64_t row = 0; row < batch.samples(); ++row) {
+      if (!testing::CueMemoryEnv::IsDecisionStep(&batch.action_vec[row * 9], kHorizon)) continue;
+      sum += batch.rewards[row];
+      ++n;
+    }
+    r.final_mean = sum / std::max(1, n);
     if (r.final_mean >= 0.9 && r.updates_to_solve < 0) {
       r.updates_to_solve = u;
       break;

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/nn/network_config.h"
 
 namespace qs {

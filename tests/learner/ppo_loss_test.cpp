@@ -52,8 +52,8 @@ TEST(PpoLossTest, TwoSamplesByHand) {
 TEST(PpoLossTest, GradientMatchesFiniteDifferences) {
   Rng rng(3);
   const int64_t n = 32, a = 6;
-  auto logits = nn::testing::RandomVector(n * a, rng, -2, 2);
-  auto values = nn::testing::RandomVector(n, rng, -1, 1);
+  auto logits = testing::RandomVector(n * a, rng, -2, 2);
+  auto values = testing::RandomVector(n, rng, -1, 1);
   std::vector<int32_t> actions(n);
   std::vector<float> old_logp(n), adv(n), ret(n);
   for (int64_t i = 0; i < n; ++i) {
@@ -83,10 +83,10 @@ TEST(PpoLossTest, GradientMatchesFiniteDifferences) {
                            ret.data(), scratch_l.data(), scratch_v.data())
         .loss;
   };
-  EXPECT_TRUE(nn::testing::GradientMatches(
-      "dlogits", nn::testing::CheckGradient(logits.data(), logits.size(), dl.data(), loss)));
-  EXPECT_TRUE(nn::testing::GradientMatches(
-      "dvalues", nn::testing::CheckGradient(values.data(), values.size(), dv.data(), loss)));
+  EXPECT_TRUE(testing::GradientMatches(
+      "dlogits", testing::CheckGradient(logits.data(), logits.size(), dl.data(), loss)));
+  EXPECT_TRUE(testing::GradientMatches(
+      "dvalues", testing::CheckGradient(values.data(), values.size(), dv.data(), loss)));
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tests/learner/toy_rollout.h"
+#include "actor/env/batched_env.h"
+#include "actor/service/rollout_collector.h"
+#include "tests/learner/cue_memory_env.h"
 
 namespace qs {
 namespace {
@@ -34,14 +36,15 @@ PpoConfig ToyPpo(int envs, int steps, int seq_len, int minibatch) {
   return p;
 }
 
+// 8 memory-task envs through the production collector.
 struct Fixture {
   nn::PolicyNet net{ToyNet()};
-  testing::CueMemoryEnv env{8, 4, 1};
-  testing::ToyActor actor{8, 16};
-  Rng rng{2};
+  BatchedEnv env{[] { return std::make_unique<testing::CueMemoryEnv>(4, 36); }, 8, 1, 0};
+  RolloutCollector collector{&env, &net, 2};
   RolloutBatch batch;
+  std::vector<FinishedEpisode> finished;
   explicit Fixture(int steps = 16, int seq_len = 8) { batch.Allocate(8, steps, seq_len, 36, 9, 16); }
-  void Collect() { testing::CollectRollout(net, env, actor, rng, false, &batch); }
+  void Collect() { collector.Collect(&batch, &finished); }
 };
 
 TEST(PpoUpdaterTest, LearnerReplaysTheActorsPolicyExactly) {

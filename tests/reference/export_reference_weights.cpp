@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   const qs::nn::PolicyNetConfig cfg = qs::testing::ReferenceConfig();
   qs::nn::PolicyNet net(cfg);
   const std::vector<int64_t> c = qs::testing::ConfigVector(cfg);
-  qs::nn::testing::TensorFileWriter w;
+  qs::testing::TensorFileWriter w;
   w.Add<int64_t>("config", {static_cast<int64_t>(c.size())}, c.data());
   w.Add<float>("params", {net.num_params()}, net.params());
   w.Write(argv[1]);

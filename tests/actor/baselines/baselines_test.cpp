@@ -8,7 +8,7 @@
 
 #include "actor/baselines/greedy_policy.h"
 #include "actor/baselines/random_policy.h"
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 
 namespace qs {
 namespace {

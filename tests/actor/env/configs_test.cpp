@@ -4,8 +4,9 @@
 #include <filesystem>
 
 #include "actor/env/search_env.h"
-#include "actor/world/scenario.h"
-#include "common/config.h"
+#include "common/config/run_config.h"
+#include "common/config/scenario.h"
+#include "common/config/text_config.h"
 
 namespace qs {
 namespace {
@@ -17,6 +18,8 @@ TEST(RunPresetsTest, EveryShippedPresetLoadsAndRuns) {
     ++found;
     RunConfig cfg;
     ASSERT_NO_THROW(LoadConfigFile(entry.path().string(), &cfg)) << entry.path();
+    // Every section and the rules between them, as every binary checks it.
+    ASSERT_NO_THROW(ValidateRunConfig(cfg)) << entry.path();
     const ScenarioConfig sc = ResolveScenario(cfg.scenario());
     EXPECT_EQ(cfg.run_id(), entry.path().stem().string()) << "run_id should match the file name";
     SearchEnv env(sc, cfg.env());

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "actor/env/batched_env.h"
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "common/random.h"
 
 namespace qs {

@@ -4,13 +4,19 @@
 
 #include <sys/wait.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "actor/eval/results_io.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
+#include "tests/integration/process.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -21,10 +27,16 @@ struct Outcome {
   std::string err;
 };
 
+// qs-eval with args (words split at spaces), stdout to /dev/null, stderr to a file.
 Outcome RunEval(const std::string& args, const fs::path& tmp) {
   const std::string err_file = (tmp / "stderr.txt").string();
-  const std::string cmd = std::string(QS_EVAL_BINARY) + " " + args + " > /dev/null 2> " + err_file;
-  const int status = std::system(cmd.c_str());
+  std::vector<std::string> argv = {QS_EVAL_BINARY};
+  std::istringstream words(args);
+  for (std::string w; words >> w;) argv.push_back(w);
+  const pid_t pid = testing::SpawnStderrTo(argv, err_file);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
   Outcome o;
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   o.err = ReadTextFile(err_file);
@@ -33,13 +45,6 @@ Outcome RunEval(const std::string& args, const fs::path& tmp) {
 
 class EvalCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    tmp_ = fs::temp_directory_path() / ("qs_eval_cli_" + std::to_string(::getpid()));
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-  }
-  void TearDown() override { fs::remove_all(tmp_); }
-
   // Expects failure with one line naming `needle`, and no results under out/.
   void ExpectError(const std::string& args, const std::string& needle) {
     const Outcome o = RunEval(args + " --out " + (tmp_ / "out").string(), tmp_);
@@ -72,7 +77,8 @@ class EvalCli : public ::testing::Test {
            " --set network.head_hidden=4";
   }
 
-  fs::path tmp_;
+  const testing::TempDir tmp_dir_;
+  const fs::path tmp_{tmp_dir_.path()};
 };
 
 TEST_F(EvalCli, UnknownPolicy) { ExpectError("--policy gredy --scenario multi-room" + Short(), "--policy gredy"); }

@@ -11,17 +11,11 @@
 #include "actor/eval/results_io.h"
 #include "common/error.h"
 #include "common/stats.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
 namespace fs = std::filesystem;
-
-std::string TempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("qs_eval_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
 
 EpisodeRecord Record(uint64_t seed, int budget, double h_end, int success_step, int invalid) {
   EpisodeRecord r;
@@ -71,7 +65,8 @@ TEST(Summary, FollowsTable51Definitions) {
 }
 
 TEST(EpisodesCsv, RoundTripsExactly) {
-  const std::string dir = TempDir("csv");
+  const testing::TempDir tmp;
+  const std::string dir = tmp.path();
   const std::vector<EpisodeRecord> rs = {Record(1, 16, 0.03, 12, 1), Record(2, 16, 0.4, -1, 0)};
   WriteEpisodesCsv(dir + "/episodes.csv", rs);
   std::ifstream in(dir + "/episodes.csv");
@@ -88,11 +83,11 @@ TEST(EpisodesCsv, RoundTripsExactly) {
     EXPECT_EQ(back[i].ret_full, rs[i].ret_full);
     EXPECT_EQ(back[i].h_mu, rs[i].h_mu);  // %.9g round-trips floats
   }
-  fs::remove_all(dir);
 }
 
 TEST(EpisodesCsv, RejectsTruncatedAndForeignFiles) {
-  const std::string dir = TempDir("csvbad");
+  const testing::TempDir tmp;
+  const std::string dir = tmp.path();
   WriteEpisodesCsv(dir + "/ok.csv", {Record(1, 8, 0.03, 5, 0), Record(2, 8, 0.03, 5, 0)});
   std::string text = ReadTextFile(dir + "/ok.csv");
   WriteTextFile(dir + "/truncated.csv", text.substr(0, text.size() - 20));
@@ -107,11 +102,11 @@ TEST(EpisodesCsv, RejectsTruncatedAndForeignFiles) {
   EXPECT_THROW(ReadEpisodesCsv(dir + "/missing.csv"), IoError);
   WriteTextFile(dir + "/headeronly.csv", text.substr(0, text.find('\n') + 1));
   EXPECT_THROW(ReadEpisodesCsv(dir + "/headeronly.csv"), IoError);
-  fs::remove_all(dir);
 }
 
 TEST(SummaryJson, IdentityReadsBack) {
-  const std::string dir = TempDir("json");
+  const testing::TempDir tmp;
+  const std::string dir = tmp.path();
   const EvalSummary s = Summarize("greedy \"x\"", "multi-room", 0.05, {Record(1, 8, 0.03, 5, 0)});
   WriteSummaryJson(dir + "/summary.json", s, "  \"threads\": 2");
   const SummaryIdentity id = ReadSummaryIdentity(dir + "/summary.json");
@@ -122,7 +117,6 @@ TEST(SummaryJson, IdentityReadsBack) {
   EXPECT_NE(text.find("\"steps_to_success\": {\"mean\": 5, \"std\": 0, \"n\": 1}"), std::string::npos) << text;
   WriteTextFile(dir + "/bad.json", "{\"method\": ");
   EXPECT_THROW(ReadSummaryIdentity(dir + "/bad.json"), IoError);
-  fs::remove_all(dir);
 }
 
 TEST(Table, HasTheLayoutOfTable51) {
@@ -137,7 +131,8 @@ TEST(Table, HasTheLayoutOfTable51) {
 }
 
 TEST(StagedDir, AppearsOnlyWhenCommitted) {
-  const std::string dir = TempDir("staged");
+  const testing::TempDir tmp;
+  const std::string dir = tmp.path();
   {
     StagedDir d(dir + "/out/a");
     WriteTextFile(d.path() + "/f.txt", "x");
@@ -161,7 +156,6 @@ TEST(StagedDir, AppearsOnlyWhenCommitted) {
   // A file where a folder should be: a one-line IoError, nothing created.
   WriteTextFile(dir + "/file", "");
   EXPECT_THROW(StagedDir(dir + "/file/sub/x"), IoError);
-  fs::remove_all(dir);
 }
 
 MethodResult Method(const std::string& name, std::vector<EpisodeRecord> rs) {

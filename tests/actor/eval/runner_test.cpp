@@ -7,8 +7,9 @@
 #include "actor/eval/eval_command.h"
 #include "actor/eval/results_io.h"
 #include "actor/eval/runner.h"
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "common/error.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -85,8 +86,8 @@ TEST(Runner, EvalSeedsStayInTheEvaluationRange) {
 }
 
 TEST(Evaluate, WritesEveryFileIntoACommittedFolder) {
-  const fs::path out = fs::temp_directory_path() / ("qs_eval_e2e_" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const testing::TempDir tmp;
+  const fs::path out = fs::path(tmp.path()) / "out";  // not there yet: Evaluate makes it
   EvaluateOptions o;
   o.config.mutable_scenario()->set_preset("multi-room");
   *o.config.mutable_env() = SmallEnv(16, 0.05f);
@@ -124,7 +125,6 @@ TEST(Evaluate, WritesEveryFileIntoACommittedFolder) {
   EXPECT_NE(md.find("| multi-room | greedy | random |"), std::string::npos) << md;
   EXPECT_TRUE(fs::exists(out / "cmp" / "compare.md"));
   EXPECT_TRUE(fs::exists(out / "cmp" / "tests.csv"));
-  fs::remove_all(out);
 }
 
 }  // namespace

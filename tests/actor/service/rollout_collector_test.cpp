@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "learner/ppo/gae.h"
 #include "learner/ppo/minibatch.h"
 #include "tests/reference/reference_config.h"
@@ -28,7 +28,7 @@ struct Fixture {
 TEST(RolloutCollectorTest, FillsAWellFormedBatchAndReportsEpisodes) {
   Fixture f(/*max_steps=*/12);
   RolloutCollector collector(f.envs.get(), f.net.get(), 7);
-  std::vector<EpisodeRecord> episodes;
+  std::vector<FinishedEpisode> episodes;
   collector.Collect(&f.batch, &episodes);
   EXPECT_EQ(CheckRolloutBatch(f.batch, 6), "");
   // 32 steps with 12-step episodes: every env ends episodes after steps 11 and 23.
@@ -64,7 +64,7 @@ TEST(RolloutCollectorTest, LearnerReplayReproducesTheActorsLogProbabilities) {
   // log-probabilities and values the collector recorded from Act, or PPO's ratio is wrong.
   Fixture f(/*max_steps=*/10);
   RolloutCollector collector(f.envs.get(), f.net.get(), 3);
-  std::vector<EpisodeRecord> episodes;
+  std::vector<FinishedEpisode> episodes;
   collector.Collect(&f.batch, &episodes);  // a second call continues across the batch boundary
   collector.Collect(&f.batch, &episodes);
   const Advantages adv = ComputeGae(f.batch, 0.99, 0.95);

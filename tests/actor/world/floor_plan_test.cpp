@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "common/error.h"
 #include "tests/actor/world/world_checks.h"
 
@@ -84,9 +84,9 @@ TEST(FloorPlanTest, ShellIsClosedAndOutsideTheFreeVolume) {
       shell.push_back(s);
       EXPECT_EQ(s.yaw, 0);
       // Nothing of the shell reaches into the free volume [0, fx] x [0, fy] x [0, h].
-      const test::Extent e = test::ExtentOf(s);
-      const bool inside = test::Overlap(e.x0, e.x1, 0, fx) > 1e-6 && test::Overlap(e.y0, e.y1, 0, fy) > 1e-6 &&
-                          test::Overlap(e.z0, e.z1, 0, h) > 1e-6;
+      const testing::Extent e = testing::ExtentOf(s);
+      const bool inside = testing::Overlap(e.x0, e.x1, 0, fx) > 1e-6 && testing::Overlap(e.y0, e.y1, 0, fy) > 1e-6 &&
+                          testing::Overlap(e.z0, e.z1, 0, h) > 1e-6;
       EXPECT_FALSE(inside);
     }
     if (s.kind == SolidKind::kFloor) {
@@ -101,7 +101,7 @@ TEST(FloorPlanTest, ShellIsClosedAndOutsideTheFreeVolume) {
   // and just below the floor and above the ceiling, are all inside some shell solid.
   auto covered = [&](const Eigen::Vector3d& p) {
     for (const Solid& s : shell) {
-      if (test::PointBoxDistance(s, p) == 0) return true;
+      if (testing::PointBoxDistance(s, p) == 0) return true;
     }
     return false;
   };

@@ -8,7 +8,7 @@
 #include <set>
 
 #include "actor/world/objects.h"
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "actor/world/treemap.h"
 #include "common/error.h"
 #include "tests/actor/world/world_checks.h"
@@ -46,7 +46,7 @@ void CheckRoomsTileTheFloor(const World& w) {
     area += double(r.Width()) * r.Depth();
     for (size_t j = i + 1; j < w.rooms.size(); ++j) {
       const Rect& o = w.rooms[j];
-      EXPECT_FALSE(test::Overlap(r.x0, r.x1, o.x0, o.x1) > kEps && test::Overlap(r.y0, r.y1, o.y0, o.y1) > kEps)
+      EXPECT_FALSE(testing::Overlap(r.x0, r.x1, o.x0, o.x1) > kEps && testing::Overlap(r.y0, r.y1, o.y0, o.y1) > kEps)
           << "rooms " << i << " and " << j << " overlap";
     }
   }
@@ -119,13 +119,13 @@ void CheckDoorways(const World& w, const ScenarioConfig& cfg) {
     EXPECT_LE(hi, edge->hi - end_margin + kEps);
 
     // The opening: nothing of a wall in it.
-    const test::Extent opening = edge->vertical ? test::Extent{edge->line - t / 2, edge->line + t / 2, lo, hi, 0, h}
-                                                : test::Extent{lo, hi, edge->line - t / 2, edge->line + t / 2, 0, h};
+    const testing::Extent opening = edge->vertical ? testing::Extent{edge->line - t / 2, edge->line + t / 2, lo, hi, 0, h}
+                                                : testing::Extent{lo, hi, edge->line - t / 2, edge->line + t / 2, 0, h};
     auto overlaps = [&](const Solid& s) {
-      const test::Extent e = test::ExtentOf(s);
-      return test::Overlap(e.x0, e.x1, opening.x0, opening.x1) > kEps &&
-             test::Overlap(e.y0, e.y1, opening.y0, opening.y1) > kEps &&
-             test::Overlap(e.z0, e.z1, opening.z0, opening.z1) > kEps;
+      const testing::Extent e = testing::ExtentOf(s);
+      return testing::Overlap(e.x0, e.x1, opening.x0, opening.x1) > kEps &&
+             testing::Overlap(e.y0, e.y1, opening.y0, opening.y1) > kEps &&
+             testing::Overlap(e.z0, e.z1, opening.z0, opening.z1) > kEps;
     };
     for (const Solid& s : w.solids) {
       if (s.kind == SolidKind::kWall || s.kind == SolidKind::kOuterWall) {
@@ -139,7 +139,7 @@ void CheckDoorways(const World& w, const ScenarioConfig& cfg) {
     for (const Solid* b : blockers) {
       if (!overlaps(*b)) continue;
       ++in_opening;
-      const test::Extent e = test::ExtentOf(*b);
+      const testing::Extent e = testing::ExtentOf(*b);
       EXPECT_NEAR(e.z1 - e.z0, cfg.blocker_fraction() * h, kEps);
       EXPECT_NEAR(edge->vertical ? e.y1 - e.y0 : e.x1 - e.x0, door, kEps);
       EXPECT_NEAR(edge->vertical ? e.x1 - e.x0 : e.y1 - e.y0, t, kEps);
@@ -179,7 +179,7 @@ void CheckWallsCoverSharedEdges(const World& w) {
           in_door |= u >= lo - kEps && u <= hi + kEps;
         }
         bool in_wall = false;
-        for (const Solid* s : walls) in_wall |= test::PointInFootprint(*s, p, 1e-6);
+        for (const Solid* s : walls) in_wall |= testing::PointInFootprint(*s, p, 1e-6);
         EXPECT_TRUE(in_door || in_wall) << "gap in the wall between rooms " << a << " and " << b << " at "
                                         << p.transpose();
       }
@@ -211,7 +211,7 @@ void CheckBoxes(const World& w, const ScenarioConfig& cfg) {
     const double r = std::hypot(double(b.half.x()), double(b.half.y()));
     bool in_room = false;
     for (const Rect& room : w.rooms) {
-      const Rect f = test::FreeRect(room, w.size_x, w.size_y, cfg.wall_thickness());
+      const Rect f = testing::FreeRect(room, w.size_x, w.size_y, cfg.wall_thickness());
       in_room |= b.center.x() - r - margin >= f.x0 - kEps && b.center.x() + r + margin <= f.x1 + kEps &&
                  b.center.y() - r - margin >= f.y0 - kEps && b.center.y() + r + margin <= f.y1 + kEps;
     }
@@ -222,11 +222,11 @@ void CheckBoxes(const World& w, const ScenarioConfig& cfg) {
       const Solid& o = *boxes[j];
       const double dist = (b.center.head<2>() - o.center.head<2>()).cast<double>().norm();
       EXPECT_GT(dist, r + std::hypot(double(o.half.x()), double(o.half.y())));
-      EXPECT_FALSE(test::FootprintsOverlap(b, o));
+      EXPECT_FALSE(testing::FootprintsOverlap(b, o));
     }
     for (const Solid& s : w.solids) {
       if (s.kind == SolidKind::kWall || s.kind == SolidKind::kOuterWall || s.kind == SolidKind::kBlocker) {
-        EXPECT_FALSE(test::FootprintsOverlap(b, s)) << "box " << i << " overlaps a wall";
+        EXPECT_FALSE(testing::FootprintsOverlap(b, s)) << "box " << i << " overlaps a wall";
       }
     }
   }
@@ -240,7 +240,7 @@ void CheckStart(const World& w, const ScenarioConfig& cfg) {
   EXPECT_GE(w.start.yaw, 0);
   EXPECT_LT(w.start.yaw, kTwoPi);
   for (const Solid& s : w.solids) {
-    EXPECT_GT(test::PointBoxDistance(s, p), drone) << "start pose touches a solid of kind " << int(s.kind);
+    EXPECT_GT(testing::PointBoxDistance(s, p), drone) << "start pose touches a solid of kind " << int(s.kind);
     if (s.kind == SolidKind::kBox) {
       EXPECT_GT((p.head<2>() - s.center.head<2>().cast<double>()).norm(),
                 margin + std::hypot(double(s.half.x()), double(s.half.y())));
@@ -263,7 +263,7 @@ void CheckTargets(const World& w, const ScenarioConfig& cfg) {
       const bool on_floor = s.kind == SolidKind::kWall || s.kind == SolidKind::kOuterWall || s.kind == SolidKind::kBox ||
                             (s.kind == SolidKind::kBlocker && s.center.z() - s.half.z() < 1e-6);
       if (on_floor) {
-        EXPECT_FALSE(test::PointInFootprint(s, t.cast<double>())) << "target under a solid";
+        EXPECT_FALSE(testing::PointInFootprint(s, t.cast<double>())) << "target under a solid";
       }
     }
   }

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "actor/world/floor_plan.h"
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 #include "common/error.h"
 #include "tests/actor/world/world_checks.h"
 
@@ -39,7 +39,7 @@ TEST(SolidGeometryTest, FootprintAndDistanceOfAYawedBox) {
   EXPECT_NEAR(FootprintRadius(s), std::sqrt(1 + 0.0625), 1e-7);
   for (int i = 0; i < 50; ++i) {  // agrees with the test's own implementation
     const Eigen::Vector3d p(0.1 * i - 1, 0.13 * i, 0.05 * i - 0.5);
-    EXPECT_NEAR(DistanceToSolid(s, p), test::PointBoxDistance(s, p), 1e-6);
+    EXPECT_NEAR(DistanceToSolid(s, p), testing::PointBoxDistance(s, p), 1e-6);
   }
 }
 
@@ -83,7 +83,7 @@ TEST(PlaceBoxesTest, CrowdedRoomRetriesLayoutsUntilAllFit) {
     const auto boxes = PlaceBoxes(cfg, interiors, rng);
     ASSERT_EQ(boxes.size(), 30u);
     for (size_t i = 0; i < boxes.size(); ++i)
-      for (size_t j = i + 1; j < boxes.size(); ++j) EXPECT_FALSE(test::FootprintsOverlap(boxes[i], boxes[j]));
+      for (size_t j = i + 1; j < boxes.size(); ++j) EXPECT_FALSE(testing::FootprintsOverlap(boxes[i], boxes[j]));
   }
 }
 

@@ -10,7 +10,7 @@
 
 #include "actor/world/world.h"
 
-namespace qs::test {
+namespace qs::testing {
 
 inline Eigen::Vector2d Axis(const Solid& s) { return {std::cos(double(s.yaw)), std::sin(double(s.yaw))}; }
 
@@ -72,4 +72,4 @@ inline Rect FreeRect(const Rect& r, float fx, float fy, float t) {
               in(r.x1, fx) ? r.x1 : r.x1 - t / 2, in(r.y1, fy) ? r.y1 : r.y1 - t / 2};
 }
 
-}  // namespace qs::test
+}  // namespace qs::testing

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "common/error.h"
-#include "tests/common/io/temp_dir.h"
+#include "tests/temp_dir.h"
 
 namespace qs::io {
 namespace {

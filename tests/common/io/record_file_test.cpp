@@ -14,7 +14,7 @@
 #include "common/error.h"
 #include "common/io/crc32c.h"
 #include "common/random.h"
-#include "tests/common/io/temp_dir.h"
+#include "tests/temp_dir.h"
 
 namespace qs::io {
 namespace {

@@ -13,7 +13,7 @@
 #include "common/error.h"
 #include "common/io/record_file.h"
 #include "proto/tensorboard.pb.h"
-#include "tests/common/io/temp_dir.h"
+#include "tests/temp_dir.h"
 
 namespace qs::io {
 namespace {

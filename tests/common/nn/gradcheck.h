@@ -16,7 +16,7 @@
 
 #include "common/random.h"
 
-namespace qs::nn::testing {
+namespace qs::testing {
 
 struct GradCheckResult {
   double max_rel_error = 0;
@@ -80,4 +80,4 @@ inline double Dot(const std::vector<double>& a, const double* b) {
   return s;
 }
 
-}  // namespace qs::nn::testing
+}  // namespace qs::testing

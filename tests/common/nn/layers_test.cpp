@@ -19,10 +19,10 @@
 namespace qs::nn {
 namespace {
 
-using testing::CheckGradient;
-using testing::Dot;
-using testing::GradientMatches;
-using testing::RandomVector;
+using qs::testing::CheckGradient;
+using qs::testing::Dot;
+using qs::testing::GradientMatches;
+using qs::testing::RandomVector;
 
 TEST(LinearTest, ForwardIsXWtPlusB) {
   const LinearShape s{3, 2};

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -14,10 +15,10 @@
 namespace qs::nn {
 namespace {
 
-using testing::CheckGradient;
-using testing::Dot;
-using testing::GradientMatches;
-using testing::RandomVector;
+using qs::testing::CheckGradient;
+using qs::testing::Dot;
+using qs::testing::GradientMatches;
+using qs::testing::RandomVector;
 
 // Small enough for finite differences over every parameter; 44x44 images leave 2x2 after conv3,
 // so the flatten order is exercised.
@@ -112,6 +113,55 @@ TEST(PolicyNetTest, ThesisReadingLayout) {
   EXPECT_NE(net.layout().Hash(), PolicyNet(PolicyNetConfig{}).layout().Hash());
 }
 
+// critic_detached: the same function as the shared network, but the value loss trains only the
+// critic head: every other tensor's gradient is the policy's alone.
+TEST(PolicyNetTest, DetachedCriticTrainsOnlyItsHeadFromTheValue) {
+  PolicyNetConfig cfg = TinyConfig();
+  cfg.head_hidden_first = 3;
+  PolicyNetConfig detached_cfg = cfg;
+  detached_cfg.critic_detached = true;
+  PolicyNetT<double> shared(cfg), detached(detached_cfg);
+  ASSERT_EQ(shared.layout().Hash(), detached.layout().Hash());  // same tensors: weights exchange
+  Rng rng(21);
+  for (int64_t i = 0; i < shared.num_params(); ++i) shared.params()[i] = shared.params()[i] * 1.5 + rng.Uniform(-0.1, 0.1);
+  std::copy(shared.params(), shared.params() + shared.num_params(), detached.params());
+  Inputs in(cfg, 3, 2, rng);
+  const int64_t H = cfg.state_size(), A = cfg.n_actions;
+  const auto h0 = RandomVector(in.batch * H, rng), c0 = RandomVector(in.batch * H, rng);
+  const auto r_logits = RandomVector(in.n * A, rng), r_values = RandomVector(in.n, rng);
+  const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), cfg.image_size),
+                                              in.starts.data(), h0.data(), c0.data(), in.steps, in.batch};
+  shared.Evaluate(seq);
+  detached.Evaluate(seq);
+  for (int64_t i = 0; i < in.n; ++i) EXPECT_EQ(shared.values()[i], detached.values()[i]);
+  for (int64_t i = 0; i < in.n * A; ++i) EXPECT_EQ(shared.logits()[i], detached.logits()[i]);
+  auto grads = [&](const double* dl, const double* dv) {
+    detached.ZeroGrad();
+    detached.Backward(dl, dv);
+    return std::vector<double>(detached.grads(), detached.grads() + detached.num_params());
+  };
+  const auto both = grads(r_logits.data(), r_values.data());
+  const auto policy = grads(r_logits.data(), nullptr);
+  const auto value = grads(nullptr, r_values.data());
+  for (const auto& t : detached.layout().tensors()) {
+    const bool critic = t.name.rfind("critic.", 0) == 0;
+    double value_elsewhere = 0, mismatch = 0;
+    for (int64_t i = t.offset; i < t.offset + t.size(); ++i) {
+      mismatch = std::max(mismatch, std::abs(both[i] - (critic ? value[i] : policy[i])));
+      if (!critic) value_elsewhere = std::max(value_elsewhere, std::abs(value[i]));
+    }
+    EXPECT_LT(mismatch, 1e-12) << t.name;
+    EXPECT_EQ(value_elsewhere, 0.0) << t.name << " received value gradient through the detached LSTM";
+  }
+  // And the shared network does pass it on: the check above could not hold there.
+  shared.ZeroGrad();
+  shared.Backward(nullptr, r_values.data());
+  const ParamTensor& lstm = shared.layout().Find("lstm.weight_ih");
+  double g = 0;
+  for (int64_t i = lstm.offset; i < lstm.offset + lstm.size(); ++i) g = std::max(g, std::abs(shared.grads()[i]));
+  EXPECT_GT(g, 0.0);
+}
+
 // CountParameters (what ValidateNetwork bounds before anything is allocated) is the layout's size.
 TEST(PolicyNetTest, CountParametersMatchesTheLayoutAndHugeNetworksAreRefused) {
   NetworkConfig thesis;
@@ -132,6 +182,11 @@ TEST(PolicyNetTest, CountParametersMatchesTheLayoutAndHugeNetworksAreRefused) {
     small.set_critic_lstm(v.critic_lstm);
     EXPECT_EQ(CountParameters(small), PolicyNet(FromProto(small)).num_params()) << v.name;
   }
+  small.set_critic_lstm(true);
+  small.set_critic_detached(true);  // exclusive: nothing to detach from
+  EXPECT_THROW(ValidateNetwork(small), ConfigError);
+  small.set_critic_lstm(false);
+  EXPECT_EQ(CountParameters(small), PolicyNet(FromProto(small)).num_params());
   NetworkConfig huge;  // every width within its range; 10^11 parameters together
   huge.set_image_size(1024);
   huge.set_conv3_channels(1024);

@@ -15,7 +15,7 @@
 #include <type_traits>
 #include <vector>
 
-namespace qs::nn::testing {
+namespace qs::testing {
 
 struct FileTensor {
   uint8_t dtype = 0;
@@ -116,4 +116,4 @@ class TensorFileWriter {
   std::vector<std::pair<std::string, FileTensor>> tensors_;
 };
 
-}  // namespace qs::nn::testing
+}  // namespace qs::testing

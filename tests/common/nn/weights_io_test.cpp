@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "common/error.h"
+#include "tests/temp_dir.h"
 
 namespace qs::nn {
 namespace {
@@ -43,7 +44,8 @@ TEST(WeightsIoTest, RoundTripThroughMessageAndFile) {
   EXPECT_EQ(LoadWeightsProto(msg, &b), 42u);
   EXPECT_TRUE(std::equal(a.params(), a.params() + a.num_params(), b.params()));
 
-  const auto path = (std::filesystem::temp_directory_path() / "qs_weights_io_test.pb").string();
+  const qs::testing::TempDir tmp;
+  const std::string path = tmp / "weights.pb";
   SaveWeightsFile(path, msg);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   const PolicyWeights back = LoadWeightsFile(path);

@@ -20,7 +20,7 @@
 #include "common/transport/reader.h"
 #include "common/transport/transport_config.h"
 #include "common/transport/writer.h"
-#include "tests/common/transport/child_process.h"
+#include "tests/integration/process.h"
 
 namespace qs {
 namespace {
@@ -28,7 +28,7 @@ namespace {
 using namespace std::chrono_literals;
 using google::protobuf::util::MessageDifferencer;
 using Clock = std::chrono::steady_clock;
-using test::ChildProcess;
+using testing::ChildProcess;
 
 uint32_t TestDomain() { return 1 + static_cast<uint32_t>(getpid()) % 200; }
 

@@ -8,12 +8,12 @@
 #include <fstream>
 
 #include "common/error.h"
-#include "learner/replay/replay_render.h"
+#include "deploy/replay/replay_render.h"
 #include "learner/replay/rollout_files.h"
 #include "learner/replay/rollout_store.h"
-#include "tests/common/io/temp_dir.h"
 #include "tests/integration/process.h"
 #include "tests/learner/replay/fake_rollouts.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {

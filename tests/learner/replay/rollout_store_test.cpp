@@ -16,11 +16,12 @@
 #include <map>
 #include <sstream>
 
+#include "common/config/storage_config.h"
 #include "common/error.h"
 #include "learner/replay/replay_stats.h"
 #include "learner/replay/rollout_files.h"
-#include "tests/common/io/temp_dir.h"
 #include "tests/learner/replay/fake_rollouts.h"
+#include "tests/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -139,7 +140,7 @@ TEST(RolloutStoreTest, ASigkilledWriterLeavesAnUnfinishedFileWithEveryChunkItAdd
   const TempDir tmp_dir;
   const std::filesystem::path tmp(tmp_dir.path());
   const std::string dir = (tmp / "rollouts").string();
-  const pid_t child = fork();
+  const pid_t child = fork();  // no exec (so not common/process.h): the child runs this code
   ASSERT_GE(child, 0);
   if (child == 0) {
     RolloutStore store({dir, 64 << 20, "learner", TestRun()});
@@ -174,7 +175,7 @@ TEST(RolloutStoreTest, KilledMidRecordTheFileReadsBackUpToTheLastWholeRecord) {
   const std::string dir = (tmp / "rollouts").string();
   int acks[2];
   ASSERT_EQ(pipe(acks), 0);
-  const pid_t child = fork();
+  const pid_t child = fork();  // no exec (so not common/process.h): the child runs this code
   ASSERT_GE(child, 0);
   if (child == 0) {
     close(acks[0]);
@@ -275,7 +276,7 @@ TEST(RolloutStoreTest, DiskFullStopsRecordingAndKeepsTheFinishedFiles) {
   fs::create_directories(mnt);
   int out[2];
   ASSERT_EQ(pipe(out), 0);
-  const pid_t child = fork();
+  const pid_t child = fork();  // no exec (so not common/process.h): the child runs this code
   ASSERT_GE(child, 0);
   if (child == 0) {
     close(out[0]);

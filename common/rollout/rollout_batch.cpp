@@ -1,4 +1,4 @@
-#include "learner/ppo/rollout_batch.h"
+#include "common/rollout/rollout_batch.h"
 
 #include <algorithm>
 #include <cmath>

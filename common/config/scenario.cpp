@@ -1,8 +1,8 @@
-#include "actor/world/scenario.h"
+#include "common/config/scenario.h"
 
 #include <cmath>
 
-#include "common/config.h"
+#include "common/config/text_config.h"
 
 namespace qs {
 

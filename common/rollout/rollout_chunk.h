@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <string>
 
-#include "learner/ppo/rollout_batch.h"
+#include "common/rollout/rollout_batch.h"
 #include "proto/rollout.pb.h"
 
 namespace qs {

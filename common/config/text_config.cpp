@@ -1,4 +1,4 @@
-#include "common/config.h"
+#include "common/config/text_config.h"
 
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/io/tokenizer.h>

@@ -1,4 +1,4 @@
-#include "learner/ppo/rollout_chunk.h"
+#include "common/rollout/rollout_chunk.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "learner/replay/replay_render.h"
+#include "deploy/replay/replay_render.h"
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "common/cli.h"
-#include "common/config.h"
+#include "common/config/text_config.h"
 #include "common/error.h"
 #include "common/logging.h"
 #include "common/transport/signal_shutdown.h"
@@ -18,7 +18,7 @@
 #include "common/transport/transport_flags.h"
 #include "learner/replay/replay_publish.h"
 #include "learner/replay/replay_record.h"
-#include "learner/replay/replay_render.h"
+#include "deploy/replay/replay_render.h"
 #include "learner/replay/replay_stats.h"
 #include "learner/replay/rollout_files.h"
 

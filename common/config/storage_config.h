@@ -1,0 +1,11 @@
+// Validation of the storage section of a run config (proto/config.proto StorageConfig).
+#pragma once
+
+#include "proto/config.pb.h"
+
+namespace qs {
+
+// ConfigError naming the field: storage.rotate_mb in 1 .. 65536.
+void ValidateStorage(const StorageConfig& storage);
+
+}  // namespace qs

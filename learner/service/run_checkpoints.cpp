@@ -1,0 +1,39 @@
+#include "learner/service/run_checkpoints.h"
+
+#include <spdlog/spdlog.h>
+
+#include <optional>
+#include <vector>
+
+#include "common/error.h"
+#include "common/nn/weights_io.h"
+
+namespace qs {
+
+RunCheckpoints::RunCheckpoints(const RunFolder& folder, int keep)
+    : store_(folder.checkpoints(), keep), weights_path_(folder.weights()) {}
+
+int64_t RunCheckpoints::Begin(bool resume, const std::string& run_id, PpoUpdater* updater) {
+  if (!resume) {
+    if (!store_.List().empty()) {
+      throw ConfigError("run '" + run_id + "' already has checkpoints in " + store_.dir() +
+                        ": pass --resume to continue it, or choose another --run");
+    }
+    return 0;
+  }
+  std::vector<std::string> skipped;
+  const auto loaded = store_.LoadLatest(&updater->net().layout(), &skipped);
+  for (const auto& s : skipped) spdlog::warn("skipped checkpoint {}", s);
+  if (!loaded) throw IoError("--resume: no usable checkpoint in " + store_.dir());
+  const int64_t update = Restore(loaded->checkpoint, updater).update_count;
+  spdlog::info("resumed from {}: policy v{}, update {}, {} env steps", loaded->path, updater->version(), update,
+               updater->env_steps());
+  return update;
+}
+
+void RunCheckpoints::Save(const PpoUpdater& updater, const RunConfig& cfg, int64_t update) {
+  store_.Save(updater, cfg, LearnerState{update, std::nullopt});
+  nn::SaveWeightsFile(weights_path_, nn::ToWeightsProto(updater.net(), updater.version()));
+}
+
+}  // namespace qs

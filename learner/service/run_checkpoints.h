@@ -1,0 +1,37 @@
+// A learner run's checkpointing: resume or refuse at the start, then a checkpoint and the bare
+// weights at each save. Both files are written to a temporary name and renamed (checkpoint_store.h,
+// common/nn/weights_io.h), so a crash at any moment leaves the previous ones intact.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "learner/checkpoint_store.h"
+#include "learner/ppo/ppo_updater.h"
+#include "learner/service/run_folder.h"
+#include "proto/config.pb.h"
+
+namespace qs {
+
+class RunCheckpoints {
+ public:
+  // Keeps the newest `keep` checkpoints in folder.checkpoints().
+  RunCheckpoints(const RunFolder& folder, int keep);
+
+  // With resume: restores the newest valid checkpoint into *updater (weights, Adam moments,
+  // version, env steps, schedule, RNG) and returns its update count; damaged checkpoints are
+  // skipped with a warning; IoError if none is usable. Without resume: 0, or ConfigError naming
+  // the run if its folder already holds checkpoints, so that nothing is overwritten.
+  int64_t Begin(bool resume, const std::string& run_id, PpoUpdater* updater);
+
+  // A checkpoint of the updater after `update` updates, then the bare weights (weights.pb).
+  void Save(const PpoUpdater& updater, const RunConfig& cfg, int64_t update);
+
+  const std::string& dir() const { return store_.dir(); }
+
+ private:
+  CheckpointStore store_;
+  std::string weights_path_;
+};
+
+}  // namespace qs

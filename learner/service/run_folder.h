@@ -1,0 +1,30 @@
+// A run's folder on disk, the one layout every trainer writes (docs/training.md):
+//   <dir>/config.pbtxt          the RunConfig, protobuf text format
+//   <dir>/metrics.jsonl         one JSON line per update (metrics_log.h)
+//   <dir>/tb/                   TensorBoard event files
+//   <dir>/checkpoints/          ckpt-<version>.pb and weights.pb (checkpoint_store.h)
+//   <dir>/rollouts/             recorded chunks and episodes (learner/replay/rollout_store.h)
+#pragma once
+
+#include <string>
+
+#include "proto/config.pb.h"
+
+namespace qs {
+
+struct RunFolder {
+  std::string dir;
+
+  // Creates dir and dir/checkpoints and writes config.pbtxt. IoError naming the path that could
+  // not be created or written.
+  static RunFolder Create(const std::string& dir, const RunConfig& cfg);
+
+  std::string config() const { return dir + "/config.pbtxt"; }
+  std::string metrics() const { return dir + "/metrics.jsonl"; }
+  std::string tensorboard() const { return dir + "/tb"; }
+  std::string checkpoints() const { return dir + "/checkpoints"; }
+  std::string weights() const { return dir + "/checkpoints/weights.pb"; }  // what qs-eval --policy reads
+  std::string rollouts() const { return dir + "/rollouts"; }
+};
+
+}  // namespace qs

@@ -1,0 +1,142 @@
+// The run folder, the metrics log (one JSON line per update plus TensorBoard scalars) and the
+// episode window, in one process: files written and read back.
+#include "learner/service/metrics_log.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "common/config/text_config.h"
+#include "common/error.h"
+#include "learner/service/run_folder.h"
+#include "tests/temp_dir.h"
+
+namespace qs {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> Lines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(RunFolderTest, CreatesTheLayoutAndWritesTheConfig) {
+  testing::TempDir tmp;
+  RunConfig cfg;
+  cfg.set_run_id("folder-test");
+  cfg.mutable_ppo()->set_n_epochs(3);
+  const RunFolder f = RunFolder::Create(tmp / "runs/folder-test", cfg);
+  EXPECT_TRUE(fs::is_directory(f.checkpoints()));
+  RunConfig back;
+  LoadConfigFile(f.config(), &back);
+  EXPECT_EQ(back.run_id(), "folder-test");
+  EXPECT_EQ(back.ppo().n_epochs(), 3);
+  EXPECT_EQ(f.weights(), tmp / "runs/folder-test/checkpoints/weights.pb");
+}
+
+TEST(RunFolderTest, AnUnwritableFolderIsAnIoErrorNamingIt) {
+  testing::TempDir tmp;
+  std::ofstream(tmp / "file") << "x";  // a file where a folder should go
+  try {
+    RunFolder::Create(tmp / "file/run", RunConfig{});
+    FAIL() << "no error";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(tmp / "file/run"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EpisodeWindowTest, MeansOfTheEpisodesSinceTheLastClear) {
+  EpisodeWindow w;
+  EpisodeStats empty;
+  w.Fill(&empty);
+  EXPECT_EQ(empty.episodes(), 0u);
+  EXPECT_FALSE(empty.has_mean_return());
+  w.Add(10.0, true, 0.02, 1, 100);
+  EpisodeSummary s;
+  s.set_episode_return(20.0f);
+  s.set_success(false);
+  s.set_final_entropy(0.3f);
+  s.set_invalid_actions(5);
+  s.set_steps(512);
+  w.Add(s);
+  EpisodeStats st;
+  w.Fill(&st);
+  EXPECT_EQ(st.episodes(), 2u);
+  EXPECT_FLOAT_EQ(st.mean_return(), 15.0f);
+  EXPECT_FLOAT_EQ(st.success_rate(), 0.5f);
+  EXPECT_FLOAT_EQ(st.mean_final_entropy(), 0.16f);
+  EXPECT_FLOAT_EQ(st.mean_invalid_actions(), 3.0f);
+  EXPECT_FLOAT_EQ(st.mean_steps(), 306.0f);
+  w.Clear();
+  EXPECT_EQ(w.count(), 0u);
+}
+
+TEST(MetricsLogTest, OneJsonLinePerUpdateAppendedAcrossSessionsAndTensorBoardEvents) {
+  testing::TempDir tmp;
+  const RunFolder f = RunFolder::Create(tmp / "run", RunConfig{});
+  TrainingMetrics m;
+  m.set_update(1);
+  m.set_env_steps(8192);
+  m.set_policy_version(1);
+  m.set_grad_norm(12.5f);
+  m.mutable_episodes()->set_episodes(3);
+  m.mutable_episodes()->set_success_rate(0.5f);
+  m.mutable_dropped()->set_stale(2);
+  {
+    MetricsLog log(f, std::nullopt);
+    log.Write(m);
+  }
+  {
+    MetricsLog log(f, 8192);  // a resumed session appends
+    m.set_update(2);
+    m.set_env_steps(16384);
+    log.Write(m);
+  }
+  const auto lines = Lines(f.metrics());
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], MetricsJson([&] {
+              TrainingMetrics first = m;
+              first.set_update(1);
+              first.set_env_steps(8192);
+              return first;
+            }()));
+  for (const char* key : {"\"update\": 2", "\"env_steps\": 16384", "\"policy_version\": 1", "\"grad_norm\": 12.5",
+                          "\"success_rate\": 0.5", "\"stale\": 2", "\"wall_time_s\": "}) {
+    EXPECT_NE(lines[1].find(key), std::string::npos) << key << " not in " << lines[1];
+  }
+  EXPECT_EQ(lines[1].front(), '{');
+  EXPECT_EQ(lines[1].back(), '}');
+  int event_files = 0;
+  for (const auto& e : fs::directory_iterator(f.tensorboard())) event_files += fs::file_size(e.path()) > 0;
+  EXPECT_EQ(event_files, 2);  // one per session
+}
+
+TEST(MetricsLogTest, FillUpdateStatsCopiesTheUpdatesFigures) {
+  UpdateStats s;
+  s.version = 7;
+  s.env_steps = 57344;
+  s.loss = 1.5;
+  s.value_loss = 2.5;
+  s.approx_kl = 0.01;
+  s.learning_rate = 2.5e-4;
+  s.samples_per_s = 900;
+  TrainingMetrics m;
+  FillUpdateStats(s, &m);
+  EXPECT_EQ(m.policy_version(), 7u);
+  EXPECT_EQ(m.env_steps(), 57344);
+  EXPECT_FLOAT_EQ(m.loss(), 1.5f);
+  EXPECT_FLOAT_EQ(m.value_loss(), 2.5f);
+  EXPECT_FLOAT_EQ(m.approx_kl(), 0.01f);
+  EXPECT_FLOAT_EQ(m.learning_rate(), 2.5e-4f);
+  EXPECT_FLOAT_EQ(m.samples_per_s(), 900.0f);
+}
+
+}  // namespace
+}  // namespace qs

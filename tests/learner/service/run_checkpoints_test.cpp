@@ -1,0 +1,87 @@
+// RunCheckpoints, in one process: a fresh run refuses a folder with checkpoints, a resume
+// restores the saved state exactly, and the bare weights file follows every save.
+#include "learner/service/run_checkpoints.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "common/error.h"
+#include "common/nn/network_config.h"
+#include "common/nn/policy_net.h"
+#include "common/nn/weights_io.h"
+#include "learner/ppo/ppo_updater.h"
+#include "learner/service/run_folder.h"
+#include "tests/temp_dir.h"
+
+namespace qs {
+namespace {
+
+RunConfig TinyRun() {
+  RunConfig r;
+  r.set_run_id("ckpt-test");
+  NetworkConfig* n = r.mutable_network();
+  n->set_image_size(36);
+  n->set_conv1_channels(2);
+  n->set_conv2_channels(2);
+  n->set_conv3_channels(2);
+  n->set_encoder_features(4);
+  n->set_action_features(4);
+  n->set_lstm_hidden(4);
+  n->set_head_hidden(4);
+  return r;
+}
+
+TEST(RunCheckpointsTest, AFreshRunStartsAtZeroAndRefusesAFolderThatHasCheckpoints) {
+  testing::TempDir tmp;
+  const RunConfig run = TinyRun();
+  const RunFolder f = RunFolder::Create(tmp / "run", run);
+  nn::PolicyNet net(nn::FromProto(run.network()));
+  PpoUpdater updater(run.ppo(), &net);
+  RunCheckpoints ckpt(f, 5);
+  EXPECT_EQ(ckpt.Begin(false, run.run_id(), &updater), 0);
+  ckpt.Save(updater, run, 0);
+  try {
+    RunCheckpoints(f, 5).Begin(false, run.run_id(), &updater);
+    FAIL() << "an existing run was not refused";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("ckpt-test"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--resume"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunCheckpointsTest, ResumeRestoresTheSavedUpdaterAndTheWeightsFileMatches) {
+  testing::TempDir tmp;
+  const RunConfig run = TinyRun();
+  const RunFolder f = RunFolder::Create(tmp / "run", run);
+  nn::PolicyNet net(nn::FromProto(run.network()));
+  PpoUpdater updater(run.ppo(), &net);
+  for (int64_t i = 0; i < net.num_params(); ++i) net.params()[i] += 0.001f * static_cast<float>(i % 7);
+  RunCheckpoints(f, 5).Save(updater, run, 12);
+
+  nn::PolicyNetConfig other = nn::FromProto(run.network());
+  other.init_seed = 99;  // different starting weights: the resume must overwrite them
+  nn::PolicyNet net2(other);
+  PpoUpdater updater2(run.ppo(), &net2);
+  EXPECT_EQ(RunCheckpoints(f, 5).Begin(true, run.run_id(), &updater2), 12);
+  EXPECT_TRUE(std::equal(net.params(), net.params() + net.num_params(), net2.params()));
+  EXPECT_EQ(updater2.version(), updater.version());
+
+  const PolicyWeights w = nn::LoadWeightsFile(f.weights());
+  nn::PolicyNet net3(other);
+  nn::LoadWeightsProto(w, &net3);
+  EXPECT_TRUE(std::equal(net.params(), net.params() + net.num_params(), net3.params()));
+}
+
+TEST(RunCheckpointsTest, ResumeWithoutACheckpointIsAnIoError) {
+  testing::TempDir tmp;
+  const RunConfig run = TinyRun();
+  const RunFolder f = RunFolder::Create(tmp / "run", run);
+  nn::PolicyNet net(nn::FromProto(run.network()));
+  PpoUpdater updater(run.ppo(), &net);
+  EXPECT_THROW(RunCheckpoints(f, 5).Begin(true, run.run_id(), &updater), IoError);
+}
+
+}  // namespace
+}  // namespace qs
