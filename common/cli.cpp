@@ -157,6 +157,11 @@ RunConfig CommandLine::LoadRunConfigToResume() const {
   if (!GetAll("--config").empty() || !Given("--run")) return LoadRunConfig();
   const std::string saved = Get("--runs-dir") + "/" + Get("--run") + "/config.pbtxt";
   if (!std::filesystem::exists(saved)) return LoadRunConfig();
+  return LoadRunConfigOr(saved);
+}
+
+RunConfig CommandLine::LoadRunConfigOr(const std::string& saved) const {
+  if (!GetAll("--config").empty()) return LoadRunConfig();
   RunConfig cfg;
   LoadConfigFile(saved, &cfg);
   ApplyOverrides(GetAll("--set"), &cfg);

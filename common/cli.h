@@ -53,6 +53,9 @@ class CommandLine {
   // (<--runs-dir>/<--run>/config.pbtxt, if it exists) with every --set applied, so that resuming
   // continues the same run; otherwise LoadRunConfig(). The program must define --run and --runs-dir.
   RunConfig LoadRunConfigToResume() const;
+  // Without --config, the config file `saved` (which must exist) with every --set applied;
+  // otherwise LoadRunConfig(). E.g. a warm start from models/NAME uses its config.pbtxt.
+  RunConfig LoadRunConfigOr(const std::string& saved) const;
 
  private:
   struct Flag {

@@ -177,7 +177,8 @@ void ActorService::Loop::BeatIfDue() {
 ActorService::~ActorService() = default;
 
 void ActorService::Run() {
-  Loop loop(this);
+  loop_ = std::make_unique<Loop>(this);
+  Loop& loop = *loop_;
   if (!loop.Join()) return;
   const RunConfig& cfg = loop.cfg;
   const nn::PolicyNetConfig& net_cfg = loop.net->config();

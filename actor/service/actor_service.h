@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "common/transport/participant.h"
@@ -35,14 +36,16 @@ class ActorService {
  public:
   ActorService(const ActorOptions& options, const TransportConfig& transport, Participant* participant);
   ~ActorService();
-  // Returns once shutdown is requested, its last chunks acknowledged (or 2 s passed). The caller
-  // ends the process (qs-actor bounds the DDS teardown with ExitAfter).
+  // Returns once shutdown is requested, its last chunks acknowledged (or 2 s passed). The DDS
+  // endpoints live until the service is destroyed, so that the caller can bound their teardown
+  // first (qs-actor arms ExitAfter, then destroys the service).
   void Run();
 
   uint64_t chunks_sent() const { return chunks_sent_; }
 
  private:
   struct Loop;
+  std::unique_ptr<Loop> loop_;  // what Run() built (declared first: destroyed after the rest)
   ActorOptions opt_;
   TransportConfig transport_;
   Participant* participant_;

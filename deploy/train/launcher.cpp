@@ -39,6 +39,7 @@ class Children {
     std::vector<std::string> argv = {o_.bin_dir + "/qs-learner", "--config", config_path, "--runs-dir", o_.runs_dir,
                                      "--checkpoint-every", std::to_string(o_.checkpoint_every)};
     if (o_.resume) argv.push_back("--resume");
+    if (!o_.warm_start.empty()) argv.insert(argv.end(), {"--warm-start", o_.warm_start});
     learner_ = SpawnLogged(argv, run_dir_ + "/logs/learner.log");
   }
   void StartActor(int id) {

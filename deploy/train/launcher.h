@@ -34,6 +34,7 @@ struct LaunchOptions {
   int max_restarts = 20;
   int actor_nice = 10;         // 0..19
   bool resume = false;         // the learner continues the run from its newest checkpoint
+  std::string warm_start;      // or starts it from a model folder (qs-learner --warm-start)
 };
 
 // Returns the learner's exit code (0 on a completed budget). ConfigError / IoError for bad input.

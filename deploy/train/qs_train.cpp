@@ -52,6 +52,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--actor-nice", "N", "niceness of the actors (0..19): the learner's update comes first on shared cores", "10");
   cli.AddFlag("--checkpoint-every", "N", "save the weights every N updates", "10");
   cli.AddSwitch("--resume", "continue run --run from its newest checkpoint, with its saved config unless --config is given");
+  cli.AddFlag("--warm-start", "DIR", "start the run from a model folder (models/NAME: weights, progress, config unless --config)");
   cli.AddSwitch("--in-process", "envs, network and PPO in one process, no DDS");
   cli.AddFlag("--threads", "N", "with --in-process: env-stepping threads", std::to_string(cores));
   cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
@@ -63,10 +64,13 @@ int Main(int argc, char** argv) {
   }
   SetupLogging("qs-train", cli.Get("--log-level"));
   const bool resume = cli.GetSwitch("--resume");
-  RunConfig cfg = resume ? cli.LoadRunConfigToResume() : cli.LoadRunConfig();
+  const std::string warm_start = cli.Get("--warm-start");
+  RunConfig cfg = resume                ? cli.LoadRunConfigToResume()
+                  : !warm_start.empty() ? cli.LoadRunConfigOr(warm_start + "/config.pbtxt")
+                                        : cli.LoadRunConfig();
   if (cli.Has("--run")) cfg.set_run_id(cli.Get("--run"));
-  // A resumed run keeps its budget unless --steps says otherwise.
-  if (!resume || cli.Given("--steps")) cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
+  // A resumed or warm-started run keeps its budget unless --steps says otherwise.
+  if ((!resume && warm_start.empty()) || cli.Given("--steps")) cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
   ApplyTransportFlags(cli, cfg.mutable_transport());
   // Refused here, in one line, rather than by the children it would start (whose errors reach
   // the user only through qs-train's own report and their log files).
@@ -77,6 +81,8 @@ int Main(int argc, char** argv) {
   RequireRange("--threads", cli.GetInt("--threads"), 1, 256);
 
   if (resume && !cli.Given("--run")) throw ConfigError("--resume: name the run to continue with --run");
+  if (resume && !warm_start.empty()) throw ConfigError("--warm-start: not with --resume (one or the other)");
+  if (!warm_start.empty() && cli.GetSwitch("--in-process")) throw ConfigError("--warm-start: not with --in-process");
   if (resume && cli.GetSwitch("--in-process")) throw ConfigError("--resume: not with --in-process (it keeps no checkpoints)");
   if (cli.GetSwitch("--in-process")) {
     pthread_sigmask(SIG_UNBLOCK, &stop, nullptr);  // Ctrl-C ends it; the last checkpoint stays
@@ -106,6 +112,7 @@ int Main(int argc, char** argv) {
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
   opt.actor_nice = cli.GetInt("--actor-nice");
   opt.resume = resume;
+  opt.warm_start = warm_start;
   return RunLauncher(opt);
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -88,6 +89,14 @@ namespace {
 
 int64_t BatchRows(const PpoConfig& ppo) { return static_cast<int64_t>(ppo.n_envs()) * ppo.n_steps() / ppo.seq_len(); }
 
+// Where the run starts: resumed from its checkpoints, warm-started from a model folder (into a
+// folder that must have no checkpoints yet), or at update 0.
+int64_t StartingUpdate(const LearnerOptions& o, RunCheckpoints* checkpoints, PpoUpdater* updater) {
+  if (o.warm_start.empty()) return checkpoints->Begin(o.resume, o.config.run_id(), updater);
+  checkpoints->Begin(false, o.config.run_id(), updater);
+  return RunCheckpoints::WarmStart(o.warm_start, updater);
+}
+
 ChunkShape ShapeOf(const RunConfig& cfg, const nn::PolicyNetConfig& net) {
   return {cfg.run_id(), cfg.ppo().seq_len(), net.image_size, net.action_vector_size, net.state_size(), net.n_actions};
 }
@@ -98,8 +107,8 @@ LearnerService::Loop::Loop(const LearnerOptions& o, Participant* p)
     : opt(o), cfg(o.config), tc(o.config.transport()), run(o.config.run_id()),
       folder(RunFolder::Create(o.run_dir, o.config)), net_cfg(nn::FromProto(o.config.network())), net(net_cfg),
       updater(o.config.ppo(), &net), checkpoints(folder, o.keep_checkpoints),
-      update(checkpoints.Begin(o.resume, o.config.run_id(), &updater)),
-      log(folder, o.resume ? std::optional<int64_t>(updater.env_steps()) : std::nullopt),
+      update(StartingUpdate(o, &checkpoints, &updater)),
+      log(folder, o.resume || !o.warm_start.empty() ? std::optional<int64_t>(updater.env_steps()) : std::nullopt),
       run_writer(*p, kRunTopic, run, "learner", tc), weights_writer(*p, kWeightsTopic, run, "learner", tc),
       metrics_writer(*p, kMetricsTopic, run, "learner", tc), status_writer(*p, kStatusTopic, run, "learner", tc),
       chunk_reader(*p, kRolloutTopic, run, tc), episode_reader(*p, kEpisodeTopic, run, tc),
@@ -243,12 +252,14 @@ LearnerService::LearnerService(const LearnerOptions& options, Participant* parti
   ValidateRunConfig(opt_.config);
   RequireRange("--checkpoint-every", opt_.checkpoint_every, 1, 1000000);
   RequireRange("--keep-checkpoints", opt_.keep_checkpoints, 1, 1000);
+  if (opt_.resume && !opt_.warm_start.empty()) throw ConfigError("--warm-start: not with --resume (one or the other)");
 }
 
 LearnerService::~LearnerService() = default;
 
 int64_t LearnerService::Run() {
-  Loop loop(opt_, participant_);
+  loop_ = std::make_unique<Loop>(opt_, participant_);
+  Loop& loop = *loop_;
   while (loop.updater.env_steps() < opt_.config.ppo().total_steps()) {
     if (!loop.TakeChunks()) break;
     loop.TakeSideTopics();

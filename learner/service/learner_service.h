@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "common/transport/participant.h"
@@ -42,6 +43,7 @@ struct LearnerOptions {
   int checkpoint_every = 10;  // updates
   int keep_checkpoints = 5;
   bool resume = false;
+  std::string warm_start;  // a model folder to start from (RunCheckpoints::WarmStart), or empty
   bool from_replay = false;
 };
 
@@ -50,14 +52,16 @@ class LearnerService {
   // ConfigError for a bad config; IoError if the run folder cannot be written.
   LearnerService(const LearnerOptions& options, Participant* participant);
   ~LearnerService();
-  // Returns the number of updates done, once everything is saved. The caller ends the process
-  // (qs-learner bounds the DDS teardown with ExitAfter); the service itself never exits it.
+  // Returns the number of updates done, once everything is saved. The DDS endpoints live until
+  // the service is destroyed, so that the caller can bound their teardown first (qs-learner arms
+  // ExitAfter, then destroys the service); the service itself never ends the process.
   int64_t Run();
 
  private:
   struct Loop;
   LearnerOptions opt_;
   Participant* participant_;
+  std::unique_ptr<Loop> loop_;  // what Run() built
 };
 
 }  // namespace qs

@@ -22,6 +22,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--checkpoint-every", "N", "save a checkpoint every N updates", "10");
   cli.AddFlag("--keep-checkpoints", "N", "checkpoints kept (the newest)", "5");
   cli.AddSwitch("--resume", "continue the run from its newest checkpoint");
+  cli.AddFlag("--warm-start", "DIR", "start from a model folder's weights and progress (models/NAME), Adam afresh");
   cli.AddSwitch("--from-replay",
                 "train on chunks from `qs-replay publish`: any policy version accepted, nothing recorded");
   cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
@@ -34,7 +35,10 @@ int Main(int argc, char** argv) {
   SetupLogging("learner", cli.Get("--log-level"));
   LearnerOptions opt;
   opt.resume = cli.GetSwitch("--resume");
-  opt.config = opt.resume ? cli.LoadRunConfigToResume() : cli.LoadRunConfig();
+  opt.warm_start = cli.Get("--warm-start");
+  opt.config = opt.resume ? cli.LoadRunConfigToResume()
+               : !opt.warm_start.empty() ? cli.LoadRunConfigOr(opt.warm_start + "/config.pbtxt")
+                                          : cli.LoadRunConfig();
   if (cli.Has("--run")) opt.config.set_run_id(cli.Get("--run"));
   if (cli.Has("--steps")) opt.config.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
   ApplyTransportFlags(cli, opt.config.mutable_transport());
@@ -45,8 +49,11 @@ int Main(int argc, char** argv) {
   LearnerService service(opt, nullptr);  // validates before any DDS entity exists
   Participant participant(opt.config.transport(), "qs-learner");
   signals.Attach(&participant);
-  LearnerService(opt, &participant).Run();
-  ExitAfter(std::chrono::seconds(5), 0);  // everything is saved; the DDS teardown must not hang us
+  LearnerService learner(opt, &participant);
+  learner.Run();
+  // Everything is saved; the DDS teardown (the service's endpoints, then the participant, as this
+  // scope ends) must not hang us.
+  ExitAfter(std::chrono::seconds(5), 0);
   return 0;
 }
 

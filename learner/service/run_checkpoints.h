@@ -24,6 +24,15 @@ class RunCheckpoints {
   // the run if its folder already holds checkpoints, so that nothing is overwritten.
   int64_t Begin(bool resume, const std::string& run_id, PpoUpdater* updater);
 
+  // A warm start from a shipped model folder (models/NAME: weights.pb and metrics.jsonl), for a
+  // run whose own folder is gone (a fresh machine with only the repository): the weights, their
+  // policy version, and the env steps and update count of metrics.jsonl's last line, so that the
+  // learning-rate schedule and the budget go on where they were. The Adam moments and the
+  // shuffling stream start afresh (their cost is measured in docs/results.md). Returns the
+  // update count. IoError naming the file if one is missing or unreadable; LayoutError if the
+  // weights do not fit the network.
+  static int64_t WarmStart(const std::string& model_dir, PpoUpdater* updater);
+
   // A checkpoint of the updater after `update` updates, then the bare weights (weights.pb).
   void Save(const PpoUpdater& updater, const RunConfig& cfg, int64_t update);
 

@@ -1,4 +1,5 @@
 // PpoConfig and NetworkConfig: Table 4.1 / Table 3.1 defaults and the validation messages.
+#include "common/config/ppo_config.h"
 #include "learner/ppo/ppo_config.h"
 
 #include <gtest/gtest.h>

@@ -119,6 +119,33 @@ TEST_F(EvalCli, CompareOfAFolderWithoutResults) {
   ExpectError("compare " + (tmp_ / "empty").string(), "summary.json");
 }
 
+// A shipped model folder (models/NAME): weights.pb evaluated with the folder's config.pbtxt.
+TEST_F(EvalCli, ModelFolderRunsWithItsOwnConfig) {
+  fs::create_directories(tmp_ / "model");
+  fs::rename(TinyCheckpoint("tiny.pb"), tmp_ / "model" / "weights.pb");
+  WriteTextFile((tmp_ / "model" / "config.pbtxt").string(),
+                "network { conv1_channels: 2 conv2_channels: 2 conv3_channels: 2 encoder_features: 8 "
+                "action_features: 4 lstm_hidden: 8 head_hidden: 4 }\n");
+  const Outcome o = RunEval("--policy " + (tmp_ / "model").string() + " --scenario single-room" + Short() + " --out " +
+                                (tmp_ / "out").string(),
+                            tmp_);
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(ReadEpisodesCsv((tmp_ / "out" / "model-single-room" / "episodes.csv").string()).size(), 2u);
+}
+
+TEST_F(EvalCli, ModelFolderWhoseWeightsDoNotFitItsConfig) {
+  fs::create_directories(tmp_ / "model");
+  fs::rename(TinyCheckpoint("tiny.pb"), tmp_ / "model" / "weights.pb");
+  WriteTextFile((tmp_ / "model" / "config.pbtxt").string(), "run_id: \"thesis-net\"\n");  // the thesis network
+  ExpectError("--policy " + (tmp_ / "model").string() + " --scenario multi-room" + Short(), "model/weights.pb does not fit");
+}
+
+TEST_F(EvalCli, ModelFolderWithoutWeights) {
+  fs::create_directories(tmp_ / "model");
+  WriteTextFile((tmp_ / "model" / "config.pbtxt").string(), "");
+  ExpectError("--policy " + (tmp_ / "model").string() + " --scenario multi-room" + Short(), "without weights.pb");
+}
+
 TEST_F(EvalCli, CheckpointRuns) {
   const std::string path = TinyCheckpoint("tiny.pb");
   const Outcome o = RunEval("--policy " + path + " --scenario single-room" + TinyFlags() + Short() + " --out " + (tmp_ / "out").string(), tmp_);

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "common/error.h"
@@ -81,6 +83,48 @@ TEST(RunCheckpointsTest, ResumeWithoutACheckpointIsAnIoError) {
   nn::PolicyNet net(nn::FromProto(run.network()));
   PpoUpdater updater(run.ppo(), &net);
   EXPECT_THROW(RunCheckpoints(f, 5).Begin(true, run.run_id(), &updater), IoError);
+}
+
+// A model folder as models/NAME ships it: the weights, their version, and the learning curve.
+TEST(RunCheckpointsTest, WarmStartTakesTheWeightsAndTheProgressButFreshAdam) {
+  testing::TempDir tmp;
+  const RunConfig run = TinyRun();
+  nn::PolicyNet trained(nn::FromProto(run.network()));
+  for (int64_t i = 0; i < trained.num_params(); ++i) trained.params()[i] += 0.002f * static_cast<float>(i % 5);
+  const std::string model = tmp / "model";
+  std::filesystem::create_directories(model);
+  nn::SaveWeightsFile(model + "/weights.pb", nn::ToWeightsProto(trained, 37));
+  {
+    std::ofstream m(model + "/metrics.jsonl");
+    m << "{\"update\": 39, \"policy_version\": 36, \"env_steps\": 319488}\n"
+      << "{\"update\": 40, \"policy_version\": 37, \"env_steps\": 327680, \"episodes\": 3}\n";
+  }
+  nn::PolicyNet net(nn::FromProto(run.network()));
+  PpoUpdater updater(run.ppo(), &net);
+  EXPECT_EQ(RunCheckpoints::WarmStart(model, &updater), 40);
+  EXPECT_EQ(updater.version(), 37u);
+  EXPECT_EQ(updater.env_steps(), 327680);
+  EXPECT_TRUE(std::equal(trained.params(), trained.params() + trained.num_params(), net.params()));
+  EXPECT_EQ(updater.optimizer().step(), 0);
+  EXPECT_TRUE(std::all_of(updater.optimizer().m().begin(), updater.optimizer().m().end(), [](float x) { return x == 0; }));
+}
+
+TEST(RunCheckpointsTest, WarmStartErrorsNameTheMissingFile) {
+  testing::TempDir tmp;
+  const RunConfig run = TinyRun();
+  nn::PolicyNet net(nn::FromProto(run.network()));
+  PpoUpdater updater(run.ppo(), &net);
+  const std::string model = tmp / "model";
+  std::filesystem::create_directories(model);
+  nn::SaveWeightsFile(model + "/weights.pb", nn::ToWeightsProto(net, 1));
+  try {
+    RunCheckpoints::WarmStart(model, &updater);
+    FAIL() << "no error without metrics.jsonl";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("metrics.jsonl"), std::string::npos) << e.what();
+  }
+  std::ofstream(model + "/metrics.jsonl") << "not json\n";
+  EXPECT_THROW(RunCheckpoints::WarmStart(model, &updater), IoError);
 }
 
 }  // namespace
