@@ -1,8 +1,10 @@
 // Writes the reduced-width PolicyNet the golden test uses (config and our initial parameters) for
 // tests/reference/torch_reference.py, which builds the same network in PyTorch from it.
-//   qs_export_reference_weights OUT.bin
+//   qs_export_reference_weights OUT.bin [sb3]
+// sb3: the variant with a first head layer and a critic LSTM (ReferenceSb3Config).
 // See docs/network.md, "Regenerating the golden file".
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 #include "common/nn/policy_net.h"
@@ -10,11 +12,12 @@
 #include "tests/reference/reference_config.h"
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s OUT.bin\n", argv[0]);
+  const bool sb3 = argc == 3 && std::strcmp(argv[2], "sb3") == 0;
+  if (argc != 2 && !sb3) {
+    std::fprintf(stderr, "usage: %s OUT.bin [sb3]\n", argv[0]);
     return 2;
   }
-  const qs::nn::PolicyNetConfig cfg = qs::testing::ReferenceConfig();
+  const qs::nn::PolicyNetConfig cfg = sb3 ? qs::testing::ReferenceSb3Config() : qs::testing::ReferenceConfig();
   qs::nn::PolicyNet net(cfg);
   const std::vector<int64_t> c = qs::testing::ConfigVector(cfg);
   qs::testing::TensorFileWriter w;

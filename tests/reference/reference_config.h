@@ -24,11 +24,21 @@ inline nn::PolicyNetConfig ReferenceConfig() {
   return c;
 }
 
+// The same with the thesis's network read as Stable-Baselines3 builds it (docs/network.md): a
+// first head layer and the critic's own LSTM (tests/reference/golden_policy_sb3.bin).
+inline nn::PolicyNetConfig ReferenceSb3Config() {
+  nn::PolicyNetConfig c = ReferenceConfig();
+  c.head_hidden_first = 12;
+  c.critic_lstm = true;
+  return c;
+}
+
 // In the order of CONFIG_FIELDS in torch_policy.py.
 inline std::vector<int64_t> ConfigVector(const nn::PolicyNetConfig& c) {
   return {c.image_size,         c.conv1_channels,  c.conv2_channels, c.conv3_channels,
           c.encoder_features,   c.action_vector_size, c.action_features, c.lstm_hidden,
-          c.head_hidden,        c.n_actions,       static_cast<int64_t>(c.init_seed)};
+          c.head_hidden,        c.n_actions,       static_cast<int64_t>(c.init_seed),
+          c.head_hidden_first,  c.critic_lstm ? 1 : 0};
 }
 
 }  // namespace qs::testing

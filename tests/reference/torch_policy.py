@@ -15,9 +15,11 @@ import torch.nn as nn
 import torch.nn.functional as F
 
 CONFIG_FIELDS = ["image_size", "conv1_channels", "conv2_channels", "conv3_channels", "encoder_features",
-                 "action_vector_size", "action_features", "lstm_hidden", "head_hidden", "n_actions", "init_seed"]
+                 "action_vector_size", "action_features", "lstm_hidden", "head_hidden", "n_actions", "init_seed",
+                 "head_hidden_first", "critic_lstm"]
 THESIS = dict(image_size=84, conv1_channels=32, conv2_channels=64, conv3_channels=64, encoder_features=256,
-              action_vector_size=9, action_features=64, lstm_hidden=256, head_hidden=64, n_actions=6, init_seed=1)
+              action_vector_size=9, action_features=64, lstm_hidden=256, head_hidden=64, n_actions=6, init_seed=1,
+              head_hidden_first=0, critic_lstm=0)
 IMAGES = ["depth", "local", "global"]
 
 
@@ -50,11 +52,16 @@ class TorchPolicy(nn.Module):
         self.encoders = nn.ModuleList([Encoder(cfg) for _ in IMAGES])
         self.action_fc = nn.Linear(cfg["action_vector_size"], cfg["action_features"])
         concat = 3 * cfg["encoder_features"] + cfg["action_features"]
-        H, Hh = cfg["lstm_hidden"], cfg["head_hidden"]
+        H, Hh, P = cfg["lstm_hidden"], cfg["head_hidden"], cfg.get("head_hidden_first", 0)
         self.lstm = nn.LSTM(concat, H)
-        self.actor_fc1 = nn.Linear(H, Hh)
+        # sb3-contrib's enable_critic_lstm: the critic's own LSTM; the state is [h_actor, h_critic].
+        self.critic_lstm = nn.LSTM(concat, H) if cfg.get("critic_lstm", 0) else None
+        # net_arch [P, Hh]: a first hidden layer in each head.
+        self.actor_fc0 = nn.Linear(H, P) if P else None
+        self.critic_fc0 = nn.Linear(H, P) if P else None
+        self.actor_fc1 = nn.Linear(P or H, Hh)
         self.actor_out = nn.Linear(Hh, cfg["n_actions"])
-        self.critic_fc1 = nn.Linear(H, Hh)
+        self.critic_fc1 = nn.Linear(P or H, Hh)
         self.critic_out = nn.Linear(Hh, 1)
 
     def features(self, obs, av):
@@ -65,26 +72,37 @@ class TorchPolicy(nn.Module):
 
     def forward(self, obs, av, starts, h0, c0, steps, batch):
         """Time-major minibatch (row t * batch + b). starts [N] zero the state entering that step.
-        Returns logits [N, A], values [N], (h, c) after the last step."""
+        Returns logits [N, A], values [N], (h, c) after the last step ([h_actor, h_critic] with a
+        critic LSTM)."""
         z = self.features(obs, av).view(steps, batch, -1)
         keep = (1 - starts.to(z.dtype)).view(steps, batch, 1)
-        h, c = h0, c0
+        H = self.cfg["lstm_hidden"]
+        hs, (h, c) = self.recurrent(self.lstm, z, keep, h0[:, :H], c0[:, :H], steps, batch)
+        vs = hs
+        if self.critic_lstm is not None:
+            vs, (hv, cv) = self.recurrent(self.critic_lstm, z, keep, h0[:, H:], c0[:, H:], steps, batch)
+            h, c = torch.cat([h, hv], dim=1), torch.cat([c, cv], dim=1)
+        actor_in = F.relu(self.actor_fc0(hs)) if self.actor_fc0 is not None else hs
+        critic_in = F.relu(self.critic_fc0(vs)) if self.critic_fc0 is not None else vs
+        logits = self.actor_out(F.relu(self.actor_fc1(actor_in)))
+        values = self.critic_out(F.relu(self.critic_fc1(critic_in))).squeeze(1)
+        return logits, values, h, c
+
+    def recurrent(self, lstm, z, keep, h, c, steps, batch):
+        """One LSTM over the sequence with the episode-start masks: (outputs [N, H], (h, c))."""
         if torch.all(keep[1:] == 1):  # no reset after step 0: one LSTM call (SB3 RecurrentPPO's fast path)
             h, c = h * keep[0], c * keep[0]
-            out, (hn, cn) = self.lstm(z, (h.unsqueeze(0), c.unsqueeze(0)))
+            out, (hn, cn) = lstm(z, (h.unsqueeze(0), c.unsqueeze(0)))
             h, c = hn[0], cn[0]
         else:  # step by step, masking the state (SB3's and CleanRL's way)
             outs = []
             for t in range(steps):
                 h, c = h * keep[t], c * keep[t]
-                o, (hn, cn) = self.lstm(z[t:t + 1], (h.unsqueeze(0), c.unsqueeze(0)))
+                o, (hn, cn) = lstm(z[t:t + 1], (h.unsqueeze(0), c.unsqueeze(0)))
                 h, c = hn[0], cn[0]
                 outs.append(o[0])
             out = torch.stack(outs)
-        hs = out.reshape(steps * batch, -1)
-        logits = self.actor_out(F.relu(self.actor_fc1(hs)))
-        values = self.critic_out(F.relu(self.critic_fc1(hs))).squeeze(1)
-        return logits, values, h, c
+        return out.reshape(steps * batch, -1), (h, c)
 
     # --- our flat layout -----------------------------------------------------------------------
     def layout(self):
@@ -102,13 +120,17 @@ class TorchPolicy(nn.Module):
                         lambda t, o=o, c3=c3, fo=fo: t.view(fo, c3, o, o).permute(0, 2, 3, 1).reshape(fo, -1),
                         lambda t, o=o, c3=c3, fo=fo: t.view(fo, o, o, c3).permute(0, 3, 1, 2).reshape(fo, -1)))
             out.append((f"{name}.fc.bias", (fo,), enc.fc.bias, None, None))
-        plain = [("action.fc.weight", self.action_fc.weight), ("action.fc.bias", self.action_fc.bias),
-                 ("lstm.weight_ih", self.lstm.weight_ih_l0), ("lstm.weight_hh", self.lstm.weight_hh_l0),
-                 ("lstm.bias_ih", self.lstm.bias_ih_l0), ("lstm.bias_hh", self.lstm.bias_hh_l0),
-                 ("actor.fc1.weight", self.actor_fc1.weight), ("actor.fc1.bias", self.actor_fc1.bias),
-                 ("actor.out.weight", self.actor_out.weight), ("actor.out.bias", self.actor_out.bias),
-                 ("critic.fc1.weight", self.critic_fc1.weight), ("critic.fc1.bias", self.critic_fc1.bias),
-                 ("critic.out.weight", self.critic_out.weight), ("critic.out.bias", self.critic_out.bias)]
+        plain = [("action.fc.weight", self.action_fc.weight), ("action.fc.bias", self.action_fc.bias)]
+        for prefix, lstm in [("lstm", self.lstm), ("critic_lstm", self.critic_lstm)]:
+            if lstm is not None:
+                plain += [(f"{prefix}.weight_ih", lstm.weight_ih_l0), (f"{prefix}.weight_hh", lstm.weight_hh_l0),
+                          (f"{prefix}.bias_ih", lstm.bias_ih_l0), (f"{prefix}.bias_hh", lstm.bias_hh_l0)]
+        for prefix, fc0, fc1, out_layer in [("actor", self.actor_fc0, self.actor_fc1, self.actor_out),
+                                            ("critic", self.critic_fc0, self.critic_fc1, self.critic_out)]:
+            if fc0 is not None:
+                plain += [(f"{prefix}.fc0.weight", fc0.weight), (f"{prefix}.fc0.bias", fc0.bias)]
+            plain += [(f"{prefix}.fc1.weight", fc1.weight), (f"{prefix}.fc1.bias", fc1.bias),
+                      (f"{prefix}.out.weight", out_layer.weight), (f"{prefix}.out.bias", out_layer.bias)]
         out += [(n, tuple(p.shape), p, None, None) for n, p in plain]
         return out
 

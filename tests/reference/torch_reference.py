@@ -30,13 +30,14 @@ def main():
     args = ap.parse_args()
 
     init = read_tensor_file(args.weights)
-    cfg = dict(zip(CONFIG_FIELDS, [int(v) for v in init["config"]]))
+    cfg = dict(zip(CONFIG_FIELDS, [int(v) for v in init["config"]]))  # later fields absent: 0
     torch.manual_seed(1234)
     model = TorchPolicy(cfg).double()
     model.load_flat(init["params"])
     assert torch.equal(model.flat().float(), init["params"]), "layout conversion does not round-trip"
 
-    S, V, H, A, N = cfg["image_size"], cfg["action_vector_size"], cfg["lstm_hidden"], cfg["n_actions"], STEPS * BATCH
+    S, V, A, N = cfg["image_size"], cfg["action_vector_size"], cfg["n_actions"], STEPS * BATCH
+    H = cfg["lstm_hidden"] * (2 if cfg.get("critic_lstm", 0) else 1)  # the recurrent state's width
     obs = torch.randint(0, 256, (N, 3, S, S), dtype=torch.uint8)
     av = torch.rand(N, V, dtype=torch.float32)
     starts = torch.zeros(N, dtype=torch.uint8)
