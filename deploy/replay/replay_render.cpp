@@ -54,14 +54,45 @@ EpisodeRef ParseEpisodeRef(const std::string& text) {
   return e;
 }
 
-RenderResult RenderEpisode(const RenderOptions& opt) {
-  const EpisodeRef& want = opt.episode;
+namespace {
+
+// What the files hold of one episode: its run's config, its summary (if stored) and its steps.
+struct StoredEpisode {
   std::optional<RunConfig> run;  // the config of the file that holds the episode
   std::optional<EpisodeSummary> summary;
   std::map<int, StoredStep> steps;  // by step: replays or duplicates collapse
-  RolloutRecord record;
   int image_size = 0;
-  for (const std::string& path : opt.files) {
+};
+
+// The steps of chunk c that belong to the episode (IoError naming the file if its shapes are off).
+void TakeSteps(const RolloutChunk& c, const EpisodeRef& want, const RunConfig& file_run, const std::string& where,
+               StoredEpisode* ep) {
+  const int S = c.obs_size(), C = c.obs_channels(), V = c.action_vector_size();
+  const size_t frame_bytes = static_cast<size_t>(C) * S * S;
+  // The writer's CheckChunk made these consistent; a file from elsewhere is checked here.
+  if (C != 3 || V <= kTimeRemaining || c.observations().size() != frame_bytes * c.num_steps() ||
+      c.episode_ids_size() != c.num_steps() || c.actions_size() != c.num_steps() || c.rewards_size() != c.num_steps() ||
+      c.action_vectors_size() != V * c.num_steps())
+    throw IoError(where + ": chunk " + std::to_string(c.chunk_index()) + " of actor " + std::to_string(c.actor_id()) +
+                  " has inconsistent shapes");
+  const int max_steps = file_run.env().max_steps();
+  for (int t = 0; t < c.num_steps(); ++t) {
+    if (c.episode_ids(t) != want.episode) continue;
+    StoredStep st;
+    st.step = static_cast<int>(std::lround(max_steps * (1.0 - c.action_vectors(t * V + kTimeRemaining))));
+    st.action = c.actions(t);
+    st.reward = c.rewards(t);
+    st.images = c.observations().substr(frame_bytes * t, frame_bytes);
+    ep->steps[st.step] = std::move(st);
+    ep->image_size = S;
+    if (!ep->run) ep->run = file_run;
+  }
+}
+
+StoredEpisode FindEpisode(const std::vector<std::string>& files, const EpisodeRef& want) {
+  StoredEpisode ep;
+  RolloutRecord record;
+  for (const std::string& path : files) {
     RolloutFileReader file(path);
     RunConfig file_run;
     while (file.Next(&record)) {
@@ -69,53 +100,56 @@ RenderResult RenderEpisode(const RenderOptions& opt) {
       if (record.has_episode()) {
         const EpisodeSummary& s = record.episode();
         if (s.actor_id() == want.actor && s.env_id() == want.env && s.episode_id() == want.episode) {
-          summary = s;
-          run = file_run;
+          ep.summary = s;
+          ep.run = file_run;
         }
       }
       if (!record.has_chunk()) continue;
       const RolloutChunk& c = record.chunk();
       if (c.actor_id() != want.actor || c.env_id() != want.env) continue;
-      const int S = c.obs_size(), C = c.obs_channels(), V = c.action_vector_size();
-      const size_t frame_bytes = static_cast<size_t>(C) * S * S;
-      // The writer's CheckChunk made these consistent; a file from elsewhere is checked here.
-      if (C != 3 || V <= kTimeRemaining || c.observations().size() != frame_bytes * c.num_steps() ||
-          c.episode_ids_size() != c.num_steps() || c.actions_size() != c.num_steps() || c.rewards_size() != c.num_steps() ||
-          c.action_vectors_size() != V * c.num_steps())
-        throw IoError(path + " at offset " + std::to_string(file.record_offset()) + ": chunk " +
-                      std::to_string(c.chunk_index()) + " of actor " + std::to_string(c.actor_id()) +
-                      " has inconsistent shapes");
-      const int max_steps = file_run.env().max_steps();
-      for (int t = 0; t < c.num_steps(); ++t) {
-        if (c.episode_ids(t) != want.episode) continue;
-        StoredStep st;
-        st.step = static_cast<int>(std::lround(max_steps * (1.0 - c.action_vectors(t * V + kTimeRemaining))));
-        st.action = c.actions(t);
-        st.reward = c.rewards(t);
-        st.images = c.observations().substr(frame_bytes * t, frame_bytes);
-        steps[st.step] = std::move(st);
-        image_size = S;
-        if (!run) run = file_run;
-      }
+      TakeSteps(c, want, file_run, path + " at offset " + std::to_string(file.record_offset()), &ep);
     }
   }
-  if (steps.empty())
+  if (ep.steps.empty())
     throw IoError("episode " + Describe(want) + ": no stored step in the given files (qs-replay stats --episodes lists them)");
+  return ep;
+}
 
+// The top-down panel: the world and the track up to step t, or a note when the world is unknown.
+cv::Mat TopDown(const std::optional<World>& world, const std::vector<Pose>& poses, int t) {
+  if (!world) {
+    cv::Mat top(kTile, kTile, CV_8UC3, cv::Scalar(235, 235, 235));
+    DrawLabel(&top, "no EpisodeSummary stored:", cv::Point(10, kTile / 2 - 10));
+    DrawLabel(&top, "world and track unknown", cv::Point(10, kTile / 2 + 14));
+    return top;
+  }
+  const double px_per_m = kTile / world->size_x;
+  cv::Mat top = DrawWorldTopDown(*world, px_per_m);
+  // poses[k] is the pose after k steps: the observation of step t was taken there.
+  const size_t upto = std::min(poses.size(), static_cast<size_t>(t) + 1);
+  if (upto > 0) DrawTrajectory(std::vector<Pose>(poses.begin(), poses.begin() + upto), px_per_m, world->size_y, &top);
+  return FitSquare(top, kTile);
+}
+
+}  // namespace
+
+RenderResult RenderEpisode(const RenderOptions& opt) {
+  const EpisodeRef& want = opt.episode;
+  const StoredEpisode ep = FindEpisode(opt.files, want);
   // The world, for the top-down panel: regenerated from the run's scenario and the seed.
   std::optional<World> world;
   std::vector<Pose> poses;
-  if (summary) {
-    world = GenerateWorld(run->scenario(), summary->seed());
-    for (const PoseSample& p : summary->poses()) {
+  if (ep.summary) {
+    world = GenerateWorld(ep.run->scenario(), ep.summary->seed());
+    for (const PoseSample& p : ep.summary->poses()) {
       Pose q;
       q.position = Eigen::Vector3f(p.x(), p.y(), p.z());
       q.yaw = p.yaw();
       poses.push_back(q);
     }
   }
-  const float depth_max = run->env().camera().depth_max();
-  const int S = image_size;
+  const float depth_max = ep.run->env().camera().depth_max();
+  const int S = ep.image_size;
   std::vector<float> depth(static_cast<size_t>(S) * S);
 
   std::error_code ec;
@@ -123,29 +157,17 @@ RenderResult RenderEpisode(const RenderOptions& opt) {
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   cv::VideoWriter video;
   RenderResult result;
-  result.has_summary = summary.has_value();
-  result.first_step = steps.begin()->first;
-  result.last_step = steps.rbegin()->first;
-  for (const auto& [t, st] : steps) {
+  result.has_summary = ep.summary.has_value();
+  result.first_step = ep.steps.begin()->first;
+  result.last_step = ep.steps.rbegin()->first;
+  for (const auto& [t, st] : ep.steps) {
     const auto* img = reinterpret_cast<const uint8_t*>(st.images.data());
     // uint8 depth is 0..255 = 0..depth_max metres (actor/env/observation.h): back to metres.
     for (size_t i = 0; i < depth.size(); ++i) depth[i] = img[i] * (depth_max / 255.0f);
     cv::Mat d = FitSquare(DrawDepth(depth.data(), S, S, depth_max), kTile);
     cv::Mat local = FitSquare(DrawObservationImage(img + S * S, S, 1), kTile);
     cv::Mat global = FitSquare(DrawObservationImage(img + 2 * S * S, S, 1), kTile);
-    cv::Mat top;
-    if (world) {
-      const double px_per_m = kTile / world->size_x;
-      top = DrawWorldTopDown(*world, px_per_m);
-      // poses[k] is the pose after k steps: the observation of step t was taken there.
-      const size_t upto = std::min(poses.size(), static_cast<size_t>(t) + 1);
-      if (upto > 0) DrawTrajectory(std::vector<Pose>(poses.begin(), poses.begin() + upto), px_per_m, world->size_y, &top);
-      top = FitSquare(top, kTile);
-    } else {
-      top = cv::Mat(kTile, kTile, CV_8UC3, cv::Scalar(235, 235, 235));
-      DrawLabel(&top, "no EpisodeSummary stored:", cv::Point(10, kTile / 2 - 10));
-      DrawLabel(&top, "world and track unknown", cv::Point(10, kTile / 2 + 14));
-    }
+    cv::Mat top = TopDown(world, poses, t);
     DrawLabel(&d, "depth", cv::Point(6, 20));
     DrawLabel(&local, "local entropy map", cv::Point(6, 20));
     DrawLabel(&global, "global entropy map", cv::Point(6, 20));

@@ -35,12 +35,21 @@ RunConfig TinyRun() {
   return r;
 }
 
-TEST(RunCheckpointsTest, AFreshRunStartsAtZeroAndRefusesAFolderThatHasCheckpoints) {
+// A tiny run's folder, network and updater.
+struct TinyLearner {
   testing::TempDir tmp;
-  const RunConfig run = TinyRun();
-  const RunFolder f = RunFolder::Create(tmp / "run", run);
-  nn::PolicyNet net(nn::FromProto(run.network()));
-  PpoUpdater updater(run.ppo(), &net);
+  RunConfig run = TinyRun();
+  RunFolder f = RunFolder::Create(tmp / "run", run);
+  nn::PolicyNet net{nn::FromProto(run.network())};
+  PpoUpdater updater{run.ppo(), &net};
+};
+
+TEST(RunCheckpointsTest, AFreshRunStartsAtZeroAndRefusesAFolderThatHasCheckpoints) {
+  TinyLearner l;
+  const RunConfig& run = l.run;
+  const RunFolder& f = l.f;
+  nn::PolicyNet& net = l.net;
+  PpoUpdater& updater = l.updater;
   RunCheckpoints ckpt(f, 5);
   EXPECT_EQ(ckpt.Begin(false, run.run_id(), &updater), 0);
   ckpt.Save(updater, run, 0);
@@ -54,11 +63,11 @@ TEST(RunCheckpointsTest, AFreshRunStartsAtZeroAndRefusesAFolderThatHasCheckpoint
 }
 
 TEST(RunCheckpointsTest, ResumeRestoresTheSavedUpdaterAndTheWeightsFileMatches) {
-  testing::TempDir tmp;
-  const RunConfig run = TinyRun();
-  const RunFolder f = RunFolder::Create(tmp / "run", run);
-  nn::PolicyNet net(nn::FromProto(run.network()));
-  PpoUpdater updater(run.ppo(), &net);
+  TinyLearner l;
+  const RunConfig& run = l.run;
+  const RunFolder& f = l.f;
+  nn::PolicyNet& net = l.net;
+  PpoUpdater& updater = l.updater;
   for (int64_t i = 0; i < net.num_params(); ++i) net.params()[i] += 0.001f * static_cast<float>(i % 7);
   RunCheckpoints(f, 5).Save(updater, run, 12);
 
@@ -77,11 +86,11 @@ TEST(RunCheckpointsTest, ResumeRestoresTheSavedUpdaterAndTheWeightsFileMatches) 
 }
 
 TEST(RunCheckpointsTest, ResumeWithoutACheckpointIsAnIoError) {
-  testing::TempDir tmp;
-  const RunConfig run = TinyRun();
-  const RunFolder f = RunFolder::Create(tmp / "run", run);
-  nn::PolicyNet net(nn::FromProto(run.network()));
-  PpoUpdater updater(run.ppo(), &net);
+  TinyLearner l;
+  const RunConfig& run = l.run;
+  const RunFolder& f = l.f;
+  nn::PolicyNet& net = l.net;
+  PpoUpdater& updater = l.updater;
   EXPECT_THROW(RunCheckpoints(f, 5).Begin(true, run.run_id(), &updater), IoError);
 }
 
