@@ -6,6 +6,7 @@ target_sources(qs_actor PRIVATE
   runner.cpp
   results_io.cpp
   episode_media.cpp
+  episode_behaviour.cpp
   plots.cpp
   compare.cpp
   eval_command.cpp)

@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include "actor/eval/compare.h"
+#include "actor/eval/episode_behaviour.h"
 #include "actor/eval/episode_media.h"
 #include "actor/eval/plots.h"
 #include "actor/eval/results_io.h"
@@ -42,6 +44,24 @@ std::string SafeName(std::string s) {
   return s;
 }
 
+// Several observers of one episode, called in order.
+class Observers final : public EpisodeObserver {
+ public:
+  void Add(std::unique_ptr<EpisodeObserver> o) { parts_.push_back(std::move(o)); }
+  void OnReset(const SearchEnv& env) override {
+    for (auto& p : parts_) p->OnReset(env);
+  }
+  void OnStep(const SearchEnv& env, int action, const StepResult& r) override {
+    for (auto& p : parts_) p->OnStep(env, action, r);
+  }
+  void OnEnd(const SearchEnv& env) override {
+    for (auto& p : parts_) p->OnEnd(env);
+  }
+
+ private:
+  std::vector<std::unique_ptr<EpisodeObserver>> parts_;
+};
+
 }  // namespace
 
 EvaluateResult Evaluate(const EvaluateOptions& o) {
@@ -64,14 +84,19 @@ EvaluateResult Evaluate(const EvaluateOptions& o) {
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   if (o.progress) run.progress = [&](int done, int total) { ProgressBar(done, total, seconds()); };
   const int media = std::min(o.media_episodes, o.episodes);
+  std::vector<Behaviour> behaviour(run.seeds.size());  // one per episode, each filled by its own observer
   run.observer = [&](int i) -> std::unique_ptr<EpisodeObserver> {
-    if (i >= media) return nullptr;
-    MediaOptions m;
-    const std::string suffix = media > 1 ? "_" + std::to_string(run.seeds[i]) : "";
-    m.trajectory_png = dir.path() + "/trajectory" + suffix + ".png";
-    m.video_mp4 = dir.path() + "/episode" + suffix + ".mp4";
-    m.title = factory->name() + ", " + ScenarioName(scenario) + ", seed " + std::to_string(run.seeds[i]);
-    return std::make_unique<EpisodeMedia>(m);
+    auto all = std::make_unique<Observers>();
+    all->Add(std::make_unique<EpisodeBehaviour>(&behaviour[i]));
+    if (i < media) {
+      MediaOptions m;
+      const std::string suffix = media > 1 ? "_" + std::to_string(run.seeds[i]) : "";
+      m.trajectory_png = dir.path() + "/trajectory" + suffix + ".png";
+      m.video_mp4 = dir.path() + "/episode" + suffix + ".mp4";
+      m.title = factory->name() + ", " + ScenarioName(scenario) + ", seed " + std::to_string(run.seeds[i]);
+      all->Add(std::make_unique<EpisodeMedia>(m));
+    }
+    return all;
   };
   const std::vector<EpisodeRecord> records = RunEvaluation(run, *factory);
   EvaluateResult result;
@@ -79,12 +104,25 @@ EvaluateResult Evaluate(const EvaluateOptions& o) {
   result.summary = Summarize(factory->name(), ScenarioName(scenario), o.config.env().success_entropy(), records);
 
   WriteEpisodesCsv(dir.path() + "/episodes.csv", records);
+  WriteBehaviourCsv(dir.path() + "/behaviour.csv", behaviour);
   WriteCurvesCsv(dir.path() + "/curves.csv", result.summary);
-  char extra[512];
+  // The failure analysis (episode_behaviour.h): of the episodes that did not succeed by the end,
+  // how many were stuck, oscillated, or left a room unexplored (categories overlap).
+  int failed = 0, stuck = 0, oscillating = 0, unexplored = 0;
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (records[i].success()) continue;
+    ++failed;
+    stuck += IsStuck(behaviour[i]);
+    oscillating += IsOscillating(behaviour[i]);
+    unexplored += behaviour[i].rooms_unexplored() > 0;
+  }
+  char extra[640];
   std::snprintf(extra, sizeof extra,
-                "  \"policy\": \"%s\",\n  \"threads\": %d,\n  \"wall_seconds\": %.3f,\n  \"episodes_per_second\": %.4f",
+                "  \"policy\": \"%s\",\n  \"threads\": %d,\n  \"wall_seconds\": %.3f,\n  \"episodes_per_second\": %.4f,\n"
+                "  \"failures\": {\"episodes\": %d, \"stuck\": %d, \"oscillating\": %d, \"room_unexplored\": %d}",
                 o.policy.policy == "random" || o.policy.policy == "greedy" ? o.policy.policy.c_str() : "checkpoint",
-                o.threads, result.wall_seconds, o.episodes / std::max(1e-9, result.wall_seconds));
+                o.threads, result.wall_seconds, o.episodes / std::max(1e-9, result.wall_seconds), failed, stuck,
+                oscillating, unexplored);
   WriteSummaryJson(dir.path() + "/summary.json", result.summary, extra);
   RunConfig effective = o.config;
   *effective.mutable_scenario() = scenario;
