@@ -18,6 +18,7 @@
 #include "actor/eval/plots.h"
 #include "actor/eval/results_io.h"
 #include "actor/eval/runner.h"
+#include "common/config/run_config.h"
 #include "common/config/scenario.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
@@ -66,8 +67,8 @@ class Observers final : public EpisodeObserver {
 
 EvaluateResult Evaluate(const EvaluateOptions& o) {
   // Everything that can be wrong with the input is checked before the first episode.
+  ValidateRunConfig(o.config);
   const ScenarioConfig scenario = ResolveScenario(o.config.scenario());
-  ValidateEnv(o.config.env());
   if (o.threads < 1 || o.threads > 1024) throw ConfigError("--threads " + std::to_string(o.threads) + " is out of range: allowed 1 .. 1024");
   if (o.media_episodes < 0) throw ConfigError("--media " + std::to_string(o.media_episodes) + ": must be >= 0");
   const uint64_t first = o.seed_base.value_or(o.config.seeds().eval_base());

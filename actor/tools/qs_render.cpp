@@ -21,6 +21,7 @@
 #include "actor/world/generate_world.h"
 #include "common/config/scenario.h"
 #include "common/cli.h"
+#include "common/config/run_config.h"
 #include "common/error.h"
 #include "common/random.h"
 
@@ -97,6 +98,7 @@ int Main(int argc, char** argv) {
   for (const auto& s : scenarios) {
     RunConfig c = cfg;
     if (!s.empty()) c.mutable_scenario()->set_preset(s);
+    ValidateRunConfig(c);  // the one check every binary runs (common/config/run_config.h)
     RenderScenario(c, cli.Get("--out"), seed, steps);
   }
   return 0;

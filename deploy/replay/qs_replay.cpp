@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/cli.h"
+#include "common/config/run_config.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
 #include "common/logging.h"
@@ -62,6 +63,7 @@ int Stats(int argc, char** argv) {
 TransportConfig Transport(const CommandLine& cli) {
   RunConfig cfg = cli.LoadRunConfig();
   ApplyTransportFlags(cli, cfg.mutable_transport());
+  ValidateRunConfig(cfg);
   return cfg.transport();
 }
 
