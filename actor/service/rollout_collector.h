@@ -2,7 +2,7 @@
 //
 // Each Collect(batch) continues every env's episode where the last call stopped (LSTM state,
 // current observation, episode-start flag), acts for batch->steps steps with PolicyNet::Act
-// (sampling), and records what RolloutBatch asks for (learner/ppo/rollout_batch.h): the
+// (sampling), and records what RolloutBatch asks for (common/rollout/rollout_batch.h): the
 // observation acted on, episode-start flags, the LSTM state entering each sequence, action,
 // behaviour log-probability and value, reward, terminated/truncated, V(final observation) for
 // truncated episodes (with the state after the step, before the reset), and the bootstrap

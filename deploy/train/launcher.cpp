@@ -93,9 +93,10 @@ class Children {
   int restarts_ = 0;
 };
 
-// The one live progress line of a metrics message.
-void PrintProgress(const TrainingMetrics& m, int64_t total_steps, double wall_s, bool tty) {
-  const double rate = m.env_steps() / std::max(1e-9, wall_s);
+// The one live progress line of a metrics message. The rate counts this launch's steps only (a
+// resumed or warm-started run starts at steps_at_start), so that the rate and ETA stay true.
+void PrintProgress(const TrainingMetrics& m, int64_t total_steps, int64_t steps_at_start, double wall_s, bool tty) {
+  const double rate = (m.env_steps() - steps_at_start) / std::max(1e-9, wall_s);
   const double eta = rate > 0 ? (total_steps - m.env_steps()) / rate : 0;
   std::fprintf(stderr, "%supdate %lu  env steps %ld/%ld  %.0f steps/s  return %.2f  success %.2f  H_mu %.3f  actors %u  ETA %.0f s%s",
                tty ? "\r" : "", static_cast<unsigned long>(m.update()), static_cast<long>(m.env_steps()),
@@ -153,6 +154,8 @@ int RunLauncher(const LaunchOptions& o) {
   const bool tty = isatty(STDERR_FILENO);
   bool stopping = false;
   std::optional<int> learner_status;
+  const int64_t batch_steps = int64_t{cfg.ppo().n_envs()} * cfg.ppo().n_steps();
+  int64_t steps_at_start = -1;  // env steps of the run when this launch began, from the first metrics
   const auto t0 = std::chrono::steady_clock::now();
   while (!(learner_status = children.LearnerExited())) {
     // Ctrl-C / SIGTERM: the learner first (it saves its weights), the actors after it exits.
@@ -166,7 +169,11 @@ int RunLauncher(const LaunchOptions& o) {
     got.clear();
     metrics.Take(&got, 200ms);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (const auto& r : got) PrintProgress(r.message, cfg.ppo().total_steps(), wall, tty);
+    for (const auto& r : got) {
+      // The first update's batch was collected in this launch: the run stood one batch earlier.
+      if (steps_at_start < 0) steps_at_start = std::max<int64_t>(0, r.message.env_steps() - batch_steps);
+      PrintProgress(r.message, cfg.ppo().total_steps(), steps_at_start, wall, tty);
+    }
   }
   children.StopActors();
   const int status = *learner_status;
