@@ -88,7 +88,10 @@ void WarpBilinear(const float* src, int sw, int sh, const cv::Matx23d& m, int si
 void EgocentricMaps::Render(const BeliefMap& belief, const Pose& pose, uint8_t* local_out, uint8_t* global_out) {
   const int nx = belief.nx(), ny = belief.ny();
   const double k = 1.0 / cell_;
-  WarpBilinear(belief.entropy().data(), nx, ny, PixelToGrid(pose, local_extent_, size_, k, k), size_, 255.0f, local_out, &padded_);
+  if (local_out)
+    WarpBilinear(belief.entropy().data(), nx, ny, PixelToGrid(pose, local_extent_, size_, k, k), size_, 255.0f,
+                 local_out, &padded_);
+  if (!global_out) return;
   // Global: area-average by an integer factor first (so small unexplored regions are not aliased
   // away), then warp the reduced grid.
   const int gw = nx / global_factor_, gh = ny / global_factor_;

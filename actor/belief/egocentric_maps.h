@@ -35,7 +35,7 @@ class EgocentricMaps {
   float local_extent() const { return local_extent_; }
   float global_extent() const { return global_extent_; }
 
-  // Writes size_px^2 bytes to each of local_out and global_out.
+  // Writes size_px^2 bytes to each of local_out and global_out; a null one is not computed.
   void Render(const BeliefMap& belief, const Pose& pose, uint8_t* local_out, uint8_t* global_out);
 
   // The affine map from output pixel (u, v) to grid coordinates (column, row) of a grid with

@@ -1,1 +1,1 @@
-target_sources(qs_actor PRIVATE search_env.cpp batched_env.cpp)
+target_sources(qs_actor PRIVATE observation.cpp search_env.cpp batched_env.cpp)

@@ -19,8 +19,8 @@ BatchedEnv::BatchedEnv(const EnvFactory& make_env, int num_envs, uint64_t seed_b
 }
 
 BatchedEnv::BatchedEnv(const ScenarioConfig& scenario, const EnvConfig& env, int num_envs, uint64_t seed_base,
-                       int num_threads)
-    : BatchedEnv([&] { return std::make_unique<SearchEnv>(scenario, env); }, num_envs, seed_base, num_threads) {}
+                       int num_threads, const ObservationInputs& inputs)
+    : BatchedEnv([&] { return std::make_unique<SearchEnv>(scenario, env, inputs); }, num_envs, seed_base, num_threads) {}
 
 uint64_t BatchedEnv::SeedFor(int k, int episode) const {
   return seed_base_ + static_cast<uint64_t>(k) + static_cast<uint64_t>(episode) * envs_.size();

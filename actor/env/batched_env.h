@@ -29,8 +29,10 @@ class BatchedEnv {
  public:
   // num_threads workers besides the caller (0: step on the calling thread).
   BatchedEnv(const EnvFactory& make_env, int num_envs, uint64_t seed_base, int num_threads);
-  // num_envs SearchEnvs of the scenario (ConfigError for a bad scenario or env config).
-  BatchedEnv(const ScenarioConfig& scenario, const EnvConfig& env, int num_envs, uint64_t seed_base, int num_threads);
+  // num_envs SearchEnvs of the scenario (ConfigError for a bad scenario or env config) that
+  // compute the images `inputs` names (SearchEnv).
+  BatchedEnv(const ScenarioConfig& scenario, const EnvConfig& env, int num_envs, uint64_t seed_base, int num_threads,
+             const ObservationInputs& inputs = {});
 
   int size() const { return static_cast<int>(envs_.size()); }
   // Resets every env to its first seed; returns their observations.

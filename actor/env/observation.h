@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/config/env_config.h"
+#include "common/config/observation_inputs.h"
 
 namespace qs {
 
@@ -40,5 +41,10 @@ struct Observation {
     global_map.assign(static_cast<size_t>(s) * s, 0);
   }
 };
+
+// The observation as the network reads it: the images `inputs` reads, in image order, into
+// planes [inputs.channels(), size, size], and the whole action vector into action_vector
+// [kActionVectorSize] (chunks carry it even when the network does not read it).
+void PackObservation(const Observation& o, const ObservationInputs& inputs, uint8_t* planes, float* action_vector);
 
 }  // namespace qs

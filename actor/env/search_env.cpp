@@ -12,11 +12,6 @@
 
 namespace qs {
 
-std::string_view ActionName(int action) {
-  static constexpr std::string_view kNames[kNumActions] = {"forward", "up", "down", "yaw_left", "yaw_right", "nothing"};
-  return action >= 0 && action < kNumActions ? kNames[action] : "unknown";
-}
-
 Pose ApplyAction(const Pose& pose, int action, const DroneConfig& drone) {
   constexpr float kTwoPi = 2.0f * std::numbers::pi_v<float>;
   const float yaw_step = drone.yaw_step_deg() * std::numbers::pi_v<float> / 180.0f;
@@ -38,8 +33,8 @@ Pose ApplyAction(const Pose& pose, int action, const DroneConfig& drone) {
   return next;
 }
 
-SearchEnv::SearchEnv(const ScenarioConfig& scenario, const EnvConfig& env)
-    : scenario_(ResolveScenario(scenario)), env_(env), camera_((ValidateEnv(env), env.camera())) {
+SearchEnv::SearchEnv(const ScenarioConfig& scenario, const EnvConfig& env, const ObservationInputs& inputs)
+    : scenario_(ResolveScenario(scenario)), env_(env), inputs_(inputs), camera_((ValidateEnv(env), env.camera())) {
   depth_.resize(camera_.num_pixels());
   preview_depth_.resize(camera_.num_pixels());
   obs_.Resize(env_.maps().size_px());
@@ -128,7 +123,7 @@ void SearchEnv::BuildObservation(int prev_action, bool prev_valid) {
   const int s = obs_.size, pool = env_.camera().pool(), w = camera_.width();
   const float dmax = env_.camera().depth_max();
   const float scale = 255.0f / (dmax * pool * pool);
-  for (int y = 0; y < s; ++y) {
+  for (int y = 0; y < (inputs_.depth() ? s : 0); ++y) {
     for (int x = 0; x < s; ++x) {
       float sum = 0.0f;
       for (int dy = 0; dy < pool; ++dy) {
@@ -138,7 +133,8 @@ void SearchEnv::BuildObservation(int prev_action, bool prev_valid) {
       obs_.depth[y * s + x] = static_cast<uint8_t>(sum * scale + 0.5f);
     }
   }
-  maps_->Render(*belief_, pose_, obs_.local_map.data(), obs_.global_map.data());
+  maps_->Render(*belief_, pose_, inputs_.local_map() ? obs_.local_map.data() : nullptr,
+                inputs_.global_map() ? obs_.global_map.data() : nullptr);
   auto& v = obs_.action_vector;
   v.fill(0.0f);
   v[prev_action >= 0 ? prev_action : kStartToken] = 1.0f;

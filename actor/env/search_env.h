@@ -34,8 +34,10 @@ Pose ApplyAction(const Pose& pose, int action, const DroneConfig& drone);
 class SearchEnv : public Env {
  public:
   // ConfigError for a bad scenario or env config. Not copyable or movable (the sensor refers to
-  // the camera); hold envs by unique_ptr.
-  SearchEnv(const ScenarioConfig& scenario, const EnvConfig& env);
+  // the camera); hold envs by unique_ptr. `inputs`: the images the policy reads; the others are
+  // not computed (their planes in observation() stay 0). Depth is still rendered when its image
+  // is off, since the target sensor observes the floor through it.
+  SearchEnv(const ScenarioConfig& scenario, const EnvConfig& env, const ObservationInputs& inputs = {});
   SearchEnv(const SearchEnv&) = delete;
   SearchEnv& operator=(const SearchEnv&) = delete;
 
@@ -72,6 +74,7 @@ class SearchEnv : public Env {
 
   ScenarioConfig scenario_;
   EnvConfig env_;
+  ObservationInputs inputs_;
   DepthCamera camera_;
   World world_;
   std::optional<EmbreeScene> scene_;

@@ -123,22 +123,20 @@ class NetworkEval final : public EvalPolicy {
     // The evaluation's thread pool already uses every core: no OpenMP teams inside.
     omp_set_num_threads(1);
     const int64_t k = static_cast<int64_t>(envs.size()), s = net_->config().image_size;
-    const int64_t plane = s * s, v = net_->config().action_vector_size;
-    obs_.resize(k * 3 * plane);
+    const ObservationInputs& inputs = net_->config().inputs;
+    const int64_t frame = inputs.channels() * s * s, v = net_->config().action_vector_size;
+    obs_.resize(k * frame);
     vec_.resize(k * v);
     for (int64_t i = 0; i < k; ++i) {
       const Observation& o = envs[i]->observation();
       if (o.size != s) throw ConfigError("observation size " + std::to_string(o.size) + " != network.image_size " + std::to_string(s));
-      std::copy(o.depth.begin(), o.depth.end(), obs_.begin() + (i * 3 + 0) * plane);
-      std::copy(o.local_map.begin(), o.local_map.end(), obs_.begin() + (i * 3 + 1) * plane);
-      std::copy(o.global_map.begin(), o.global_map.end(), obs_.begin() + (i * 3 + 2) * plane);
-      std::copy(o.action_vector.begin(), o.action_vector.begin() + v, vec_.begin() + i * v);
+      PackObservation(o, inputs, obs_.data() + i * frame, vec_.data() + i * v);
     }
     act_.resize(k);
     logp_.resize(k);
     value_.resize(k);
     nn::PolicyNet::ActInput in;
-    in.obs = nn::PackedObs(obs_.data(), vec_.data(), s);
+    in.obs = nn::PackedObs(obs_.data(), vec_.data(), s, inputs);
     in.episode_start = start_.data();
     in.h = h_.data();
     in.c = c_.data();

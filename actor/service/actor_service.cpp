@@ -183,10 +183,13 @@ void ActorService::Run() {
   const RunConfig& cfg = loop.cfg;
   const nn::PolicyNetConfig& net_cfg = loop.net->config();
   const int64_t L = cfg.ppo().seq_len();
-  BatchedEnv envs(loop.scenario, cfg.env(), opt_.envs, ActorSeedBase(cfg.seeds(), opt_.actor_id), opt_.threads - 1);
+  // The envs compute only the images the network reads (an ablated run is cheaper, not only blind).
+  BatchedEnv envs(loop.scenario, cfg.env(), opt_.envs, ActorSeedBase(cfg.seeds(), opt_.actor_id), opt_.threads - 1,
+                  net_cfg.inputs);
   RolloutCollector collector(&envs, loop.net.get(), DeriveSeed(cfg.ppo().seed(), 0x1000 + opt_.actor_id));
   RolloutBatch batch;
-  batch.Allocate(opt_.envs, L, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.state_size());
+  batch.Allocate(opt_.envs, L, L, net_cfg.image_size, net_cfg.action_vector_size, net_cfg.state_size(),
+                 net_cfg.inputs.channels());
   loop.chunks = std::make_unique<Writer<RolloutChunk>>(*participant_, kRolloutTopic, opt_.run_id, loop.source, transport_);
   loop.episodes =
       std::make_unique<Writer<EpisodeSummary>>(*participant_, kEpisodeTopic, opt_.run_id, loop.source, transport_);

@@ -32,8 +32,9 @@ void RolloutCollector::Values(const std::vector<const Observation*>& obs, const 
                               const std::vector<uint8_t>& starts, float* out) {
   const int n = static_cast<int>(envs.size());
   if (n == 0) return;
-  const size_t img = static_cast<size_t>(s_) * s_;
-  packed_.resize(n * 3 * img);
+  const ObservationInputs& inputs = net_->config().inputs;
+  const size_t frame = static_cast<size_t>(inputs.channels()) * s_ * s_;
+  packed_.resize(n * frame);
   packed_av_.resize(static_cast<size_t>(n) * v_);
   vh_.resize(static_cast<size_t>(n) * h_size_);
   vc_.resize(vh_.size());
@@ -41,17 +42,12 @@ void RolloutCollector::Values(const std::vector<const Observation*>& obs, const 
   vlogp_.resize(n);
   vvalue_.resize(n);
   for (int i = 0; i < n; ++i) {
-    const Observation& o = *obs[i];
-    uint8_t* dst = packed_.data() + i * 3 * img;
-    std::memcpy(dst, o.depth.data(), img);
-    std::memcpy(dst + img, o.local_map.data(), img);
-    std::memcpy(dst + 2 * img, o.global_map.data(), img);
-    std::copy(o.action_vector.begin(), o.action_vector.end(), packed_av_.begin() + i * v_);
+    PackObservation(*obs[i], inputs, packed_.data() + i * frame, packed_av_.data() + i * v_);
     std::copy_n(h_.begin() + envs[i] * h_size_, h_size_, vh_.begin() + i * h_size_);
     std::copy_n(c_.begin() + envs[i] * h_size_, h_size_, vc_.begin() + i * h_size_);
   }
   nn::PolicyNet::ActInput in;
-  in.obs = nn::PackedObs(packed_.data(), packed_av_.data(), s_);
+  in.obs = nn::PackedObs(packed_.data(), packed_av_.data(), s_, inputs);
   in.episode_start = starts.data();
   in.h = vh_.data();
   in.c = vc_.data();
@@ -68,19 +64,17 @@ void RolloutCollector::Values(const std::vector<const Observation*>& obs, const 
 
 // Records the observation each env acts on at step t, then acts on the batch's own copy of it.
 void RolloutCollector::Act(RolloutBatch* batch, int64_t t) {
-  const size_t img = static_cast<size_t>(s_) * s_;
+  const ObservationInputs& inputs = net_->config().inputs;
   for (int e = 0; e < k_; ++e) {
-    const Observation& o = *obs_[e];
-    batch->SetObservation(e, t, o.depth.data(), o.local_map.data(), o.global_map.data(), o.action_vector.data());
+    PackObservation(*obs_[e], inputs, batch->obs_at(e, t), batch->action_vec_at(e, t));
     batch->episode_start[batch->row(e, t)] = start_[e];
     batch->RecordState(e, t, h_.data() + e * h_size_, c_.data() + e * h_size_);
-    std::copy(o.action_vector.begin(), o.action_vector.end(), av_.begin() + e * v_);
+    std::copy_n(batch->action_vec_at(e, t), v_, av_.begin() + e * v_);
   }
   nn::PolicyNet::ActInput in;
-  const uint8_t* first = batch->obs_at(0, t);
-  for (int k = 0; k < nn::PolicyNetConfig::kImages; ++k) in.obs.images[k] = first + k * img;
-  in.obs.image_stride = batch->steps * batch->obs_size();  // env e's row (e, t) is steps rows further
-  in.obs.action_vec = av_.data();
+  // The batch's own copy of the images: env e's row (e, t) is `steps` rows after env e-1's.
+  in.obs = nn::PackedObs(batch->obs_at(0, t), av_.data(), s_, inputs);
+  in.obs.image_stride = batch->steps * batch->obs_size();
   in.episode_start = start_.data();
   in.h = h_.data();
   in.c = c_.data();
@@ -133,7 +127,8 @@ bool RolloutCollector::Record(const StepResult& res, int e, int64_t t, RolloutBa
 }
 
 void RolloutCollector::Collect(RolloutBatch* batch, std::vector<FinishedEpisode>* finished) {
-  if (batch->envs != k_ || batch->hidden != h_size_ || batch->image_size != s_ || batch->action_vector_size != v_) {
+  if (batch->envs != k_ || batch->hidden != h_size_ || batch->image_size != s_ || batch->action_vector_size != v_ ||
+      batch->channels != net_->config().inputs.channels()) {
     throw std::invalid_argument("RolloutCollector::Collect: batch shape does not match the envs and the network");
   }
   std::vector<int> ended_truncated;

@@ -19,6 +19,8 @@ void ValidateNetwork(const NetworkConfig& c) {
   Require(!(c.critic_lstm() && c.critic_detached()), "network.critic_detached", c.critic_detached(),
           "excludes network.critic_lstm (a critic with its own LSTM has nothing to detach from)");
   RequireRange("network.n_actions", c.n_actions(), 2, 1024);
+  Require(c.use_depth() || c.use_local_map() || c.use_global_map() || c.use_action_vector(), "network.use_depth",
+          "false", "at least one of use_depth, use_local_map, use_global_map, use_action_vector must be on");
   // Each width is bounded alone, but their products are not: a run config arriving over DDS
   // could otherwise make an actor allocate terabytes (4 bytes per parameter, grads as many).
   const int64_t params = CountParameters(c);
@@ -33,11 +35,14 @@ int64_t CountParameters(const NetworkConfig& c) {
   const int64_t F = c.encoder_features(), E = c.action_features(), V = c.action_vector_size();
   const int64_t H = c.lstm_hidden(), Hh = c.head_hidden(), P = c.head_hidden_first(), A = c.n_actions();
   const int64_t encoder = c1 * 64 + c1 + c2 * 16 * c1 + c2 + c3 * 9 * c2 + c3 + F * c3 * s3 * s3 + F;
-  const int64_t lstm = 4 * H * (PolicyNetConfig::kImages * F + E) + 4 * H * H + 8 * H;
+  // Only the observation parts that are read have a branch (the switches).
+  const ObservationInputs in = ObservationInputs::From(c);
+  const int64_t images = in.channels(), action = in.action_vector ? E * V + E : 0;
+  const int64_t lstm = 4 * H * (images * F + (in.action_vector ? E : 0)) + 4 * H * H + 8 * H;
   const int64_t head_in = P > 0 ? P : H;                              // what the head_hidden layer reads
   const int64_t head_first = P > 0 ? 2 * (P * H + P) : 0;            // actor and critic
-  return PolicyNetConfig::kImages * encoder + E * V + E + lstm * (c.critic_lstm() ? 2 : 1) + head_first +
-         2 * (Hh * head_in + Hh) + A * Hh + A + Hh + 1;
+  return images * encoder + action + lstm * (c.critic_lstm() ? 2 : 1) + head_first + 2 * (Hh * head_in + Hh) +
+         A * Hh + A + Hh + 1;
 }
 
 PolicyNetConfig FromProto(const NetworkConfig& c) {
@@ -57,6 +62,7 @@ PolicyNetConfig FromProto(const NetworkConfig& c) {
   p.critic_detached = c.critic_detached();
   p.n_actions = c.n_actions();
   p.init_seed = c.init_seed();
+  p.inputs = ObservationInputs::From(c);
   return p;
 }
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "common/config/observation_inputs.h"
 #include "proto/config.pb.h"
 
 namespace qs::nn {
@@ -22,10 +23,14 @@ struct PolicyNetConfig {
   bool critic_detached = false;   // the critic reads the LSTM's output; no value gradient into it
   int64_t n_actions = 6;          // A
   uint64_t init_seed = 1;
+  ObservationInputs inputs;       // which observation parts have a branch (all, but in ablations)
 
-  static constexpr int kImages = 3;  // depth, local entropy map, global entropy map
-  // LSTM input: three encodings and the action embedding (832 for the thesis network).
-  int64_t concat_features() const { return kImages * encoder_features + action_features; }
+  static constexpr int kImages = ObservationInputs::kImages;  // depth, local map, global map
+  // LSTM input: the encodings of the images read and the action embedding if it is read (832 for
+  // the thesis network).
+  int64_t concat_features() const {
+    return inputs.channels() * encoder_features + (inputs.action_vector ? action_features : 0);
+  }
   // Width of the recurrent state an env carries between steps (h and c each): H, or 2H with a
   // critic LSTM. Every h/c buffer outside the network (actors, chunks, batches) has this width.
   int64_t state_size() const { return critic_lstm ? 2 * lstm_hidden : lstm_hidden; }

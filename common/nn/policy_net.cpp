@@ -18,18 +18,18 @@
 
 namespace qs::nn {
 
-ObsView PackedObs(const uint8_t* obs, const float* action_vec, int64_t image_size) {
+ObsView PackedObs(const uint8_t* obs, const float* action_vec, int64_t image_size, const ObservationInputs& inputs) {
   ObsView v;
   const int64_t plane = image_size * image_size;
-  for (int k = 0; k < PolicyNetConfig::kImages; ++k) v.images[k] = obs + k * plane;
-  v.image_stride = PolicyNetConfig::kImages * plane;
+  int j = 0;
+  for (int k = 0; k < PolicyNetConfig::kImages; ++k)
+    if (inputs.image[k]) v.images[k] = obs + (j++) * plane;
+  v.image_stride = inputs.channels() * plane;
   v.action_vec = action_vec;
   return v;
 }
 
 namespace {
-
-const char* const kImageNames[PolicyNetConfig::kImages] = {"depth", "local", "global"};
 
 // Below this many samples the three encoders run concurrently instead of splitting each layer.
 constexpr int64_t kSmallBatch = 4;
@@ -119,7 +119,9 @@ PolicyNetT<T>::PolicyNetT(const PolicyNetConfig& cfg)
       train_ws_(std::make_unique<Workspace>()) {
   assert(cfg.image_size >= 36);
   const EncoderShapes e = MakeEncoderShapes(cfg);
+  // Only the inputs that are read get a branch; the remaining tensors keep their names.
   for (int k = 0; k < PolicyNetConfig::kImages; ++k) {
+    if (!cfg.inputs.image[k]) continue;
     const std::string p = kImageNames[k];
     auto& o = off_->enc[k];
     o.c1w = layout_.Add(p + ".conv1.weight", {e.c1.out_c, e.c1.kernel, e.c1.kernel, e.c1.in_c});
@@ -132,8 +134,10 @@ PolicyNetT<T>::PolicyNetT(const PolicyNetConfig& cfg)
     o.fcb = layout_.Add(p + ".fc.bias", {e.fc.out});
   }
   const int64_t H = cfg.lstm_hidden, Hh = cfg.head_hidden, P = cfg.head_hidden_first;
-  off_->emb_w = layout_.Add("action.fc.weight", {cfg.action_features, cfg.action_vector_size});
-  off_->emb_b = layout_.Add("action.fc.bias", {cfg.action_features});
+  if (cfg.inputs.action_vector) {
+    off_->emb_w = layout_.Add("action.fc.weight", {cfg.action_features, cfg.action_vector_size});
+    off_->emb_b = layout_.Add("action.fc.bias", {cfg.action_features});
+  }
   auto add_lstm = [&](const std::string& p, typename Offsets::Lstm& o) {
     o.wih = layout_.Add(p + ".weight_ih", {4 * H, cfg.concat_features()});
     o.whh = layout_.Add(p + ".weight_hh", {4 * H, H});
@@ -200,7 +204,12 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
   ws.batch = batch;
   const T scale = T(1) / T(255);
   // Reserve first: the encoders may then run concurrently without touching shared vectors.
-  for (int k = 0; k < PolicyNetConfig::kImages; ++k) {
+  const ObservationInputs& in = cfg.inputs;
+  std::vector<int> used;  // the images read, in order
+  for (int k = 0; k < PolicyNetConfig::kImages; ++k)
+    if (in.image[k]) used.push_back(k);
+  const int n_used = static_cast<int>(used.size());
+  for (int k : used) {
     Reserve(ws.a1[k], N * e.c1.out_size());
     Reserve(ws.a2[k], N * e.c2.out_size());
     Reserve(ws.a3[k], N * e.c3.out_size());
@@ -222,20 +231,30 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
     ReluForward<T>(N * F, feat);
   };
   // A few samples (Act for one or two envs) are too little work to split inside a layer; run the
-  // three encoders side by side instead, each on one thread. Larger batches split every layer.
-  if (N < kSmallBatch && !omp_in_parallel() && omp_get_max_threads() > 1) {
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(omp_get_max_threads(), PolicyNetConfig::kImages))
-    for (int k = 0; k < PolicyNetConfig::kImages; ++k) encode(k);
+  // encoders side by side instead, each on one thread. Larger batches split every layer.
+  if (N < kSmallBatch && n_used > 1 && !omp_in_parallel() && omp_get_max_threads() > 1) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(omp_get_max_threads(), n_used))
+    for (int j = 0; j < n_used; ++j) encode(used[j]);
   } else {
-    for (int k = 0; k < PolicyNetConfig::kImages; ++k) encode(k);
+    for (int k : used) encode(k);
   }
-  T* av = Reserve(ws.av, N * V);
-  for (int64_t i = 0; i < N * V; ++i) av[i] = static_cast<T>(obs.action_vec[i]);
-  T* emb = Reserve(ws.emb, N * E);
-  LinearForward<T>({V, E}, N, av, P + off_->emb_w, P + off_->emb_b, emb);
-  ReluForward<T>(N * E, emb);
+  std::vector<const T*> parts;
+  std::vector<int64_t> widths;
+  for (int k : used) {
+    parts.push_back(ws.feat[k].data());
+    widths.push_back(F);
+  }
+  if (in.action_vector) {
+    T* av = Reserve(ws.av, N * V);
+    for (int64_t i = 0; i < N * V; ++i) av[i] = static_cast<T>(obs.action_vec[i]);
+    T* emb = Reserve(ws.emb, N * E);
+    LinearForward<T>({V, E}, N, av, P + off_->emb_w, P + off_->emb_b, emb);
+    ReluForward<T>(N * E, emb);
+    parts.push_back(emb);
+    widths.push_back(E);
+  }
   T* x = Reserve(ws.x, N * X);
-  ConcatForward<T>(N, {ws.feat[0].data(), ws.feat[1].data(), ws.feat[2].data(), emb}, {F, F, F, E}, x);
+  ConcatForward<T>(N, parts, widths, x);
 
   Reserve(ws.gates, N * 4 * H);
   Reserve(ws.hp, N * H);
@@ -375,7 +394,7 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
   const EncoderShapes e = MakeEncoderShapes(cfg);
   const int64_t N = in.steps * in.batch, F = cfg.encoder_features, E = cfg.action_features,
                 V = cfg.action_vector_size;
-  const int64_t H = cfg.lstm_hidden, Hh = cfg.head_hidden, A = cfg.n_actions, X = cfg.concat_features();
+  const int64_t H = cfg.lstm_hidden, A = cfg.n_actions, X = cfg.concat_features();
   const T* P = params_.data();
   T* G = grads_.data();
   auto zeroed = [](AlignedVector<T>& v, int64_t n) {
@@ -408,19 +427,34 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
   LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + lo.wih, P + lo.whh, ws.lstm(), dh,
                   dgates, dx, G + lo.wih, G + lo.whh, G + lo.bih, G + lo.bhh, nullptr, nullptr);
 
-  // Split.
-  T* d_feat[PolicyNetConfig::kImages];
-  for (int k = 0; k < PolicyNetConfig::kImages; ++k) d_feat[k] = zeroed(ws.d_feat[k], N * F);
-  T* d_emb = zeroed(ws.d_emb, N * E);
-  ConcatBackward<T>(N, {d_feat[0], d_feat[1], d_feat[2], d_emb}, {F, F, F, E}, dx);
+  // Split, into the branches that exist.
+  const ObservationInputs& inputs = cfg.inputs;
+  T* d_feat[PolicyNetConfig::kImages] = {nullptr, nullptr, nullptr};
+  std::vector<T*> dparts;
+  std::vector<int64_t> widths;
+  for (int k = 0; k < PolicyNetConfig::kImages; ++k) {
+    if (!inputs.image[k]) continue;
+    d_feat[k] = zeroed(ws.d_feat[k], N * F);
+    dparts.push_back(d_feat[k]);
+    widths.push_back(F);
+  }
+  T* d_emb = inputs.action_vector ? zeroed(ws.d_emb, N * E) : nullptr;
+  if (d_emb) {
+    dparts.push_back(d_emb);
+    widths.push_back(E);
+  }
+  ConcatBackward<T>(N, dparts, widths, dx);
 
   // Action embedding (its input is an observation: no input gradient).
-  ReluBackward<T>(N * E, ws.emb.data(), d_emb);
-  LinearBackward<T>({V, E}, N, ws.av.data(), P + off_->emb_w, d_emb, nullptr, G + off_->emb_w, G + off_->emb_b);
+  if (d_emb) {
+    ReluBackward<T>(N * E, ws.emb.data(), d_emb);
+    LinearBackward<T>({V, E}, N, ws.av.data(), P + off_->emb_w, d_emb, nullptr, G + off_->emb_w, G + off_->emb_b);
+  }
 
   // Encoders, last first.
   const T scale = T(1) / T(255);
   for (int k = PolicyNetConfig::kImages - 1; k >= 0; --k) {
+    if (!inputs.image[k]) continue;
     const auto& o = off_->enc[k];
     ReluBackward<T>(N * F, ws.feat[k].data(), d_feat[k]);
     T* d_a3 = zeroed(ws.d_a3, N * e.c3.out_size());

@@ -11,6 +11,8 @@
 // recurrent state of an env (every h and c below) is [h_actor, h_critic]: state_size() = 2H.
 // critic_detached keeps one LSTM but stops the value gradient at its output (the critic head
 // alone learns from the value loss).
+// The observation switches (config().inputs, the ablations of thesis §5.3) remove an input's
+// branch: no encoder or embedding, a concat without its columns (docs/network.md, "Ablations").
 // With the thesis widths (S 84, convs 32/64/64, F 256, E 64, H 256, A 6) the concat is 832 wide
 // and there are 3,774,887 parameters, all in one contiguous buffer described by layout()
 // (names and shapes in docs/network.md); grads() has the same layout.
@@ -41,15 +43,18 @@
 namespace qs::nn {
 
 // N observations. Image k (0 depth, 1 local map, 2 global map) of sample i is the S*S bytes at
-// images[k] + i * image_stride, row-major. action_vec [N, V].
+// images[k] + i * image_stride, row-major; only the images the network reads (config().inputs)
+// are looked at, the others may be null. action_vec [N, V] (read only if inputs.action_vector).
 struct ObsView {
   const uint8_t* images[PolicyNetConfig::kImages] = {nullptr, nullptr, nullptr};
   int64_t image_stride = 0;
   const float* action_vec = nullptr;
 };
 
-// The view of packed observations obs [N, 3, S, S] (how RolloutBatch stores them).
-ObsView PackedObs(const uint8_t* obs, const float* action_vec, int64_t image_size);
+// The view of packed observations obs [N, C, S, S] holding the C = inputs.channels() images that
+// are read, in image order (how RolloutBatch and chunks store them).
+ObsView PackedObs(const uint8_t* obs, const float* action_vec, int64_t image_size,
+                  const ObservationInputs& inputs = ObservationInputs{});
 
 enum class ActMode { kSample, kGreedy };
 

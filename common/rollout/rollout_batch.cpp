@@ -6,8 +6,9 @@
 
 namespace qs {
 
-void RolloutBatch::Allocate(int64_t e, int64_t t, int64_t l, int64_t s, int64_t v, int64_t h) {
+void RolloutBatch::Allocate(int64_t e, int64_t t, int64_t l, int64_t s, int64_t v, int64_t h, int64_t c) {
   envs = e;
+  channels = c;
   steps = t;
   seq_len = l;
   image_size = s;
@@ -27,16 +28,6 @@ void RolloutBatch::Allocate(int64_t e, int64_t t, int64_t l, int64_t s, int64_t 
   bootstrap_value.assign(static_cast<size_t>(e), 0.0f);
   seq_h.assign(static_cast<size_t>(num_sequences() * h), 0.0f);
   seq_c.assign(static_cast<size_t>(num_sequences() * h), 0.0f);
-}
-
-void RolloutBatch::SetObservation(int64_t e, int64_t t, const uint8_t* depth, const uint8_t* local_map,
-                                  const uint8_t* global_map, const float* action_vector) {
-  const size_t plane = static_cast<size_t>(image_size * image_size);
-  uint8_t* dst = obs_at(e, t);
-  std::memcpy(dst, depth, plane);
-  std::memcpy(dst + plane, local_map, plane);
-  std::memcpy(dst + 2 * plane, global_map, plane);
-  std::copy(action_vector, action_vector + action_vector_size, action_vec.data() + row(e, t) * action_vector_size);
 }
 
 void RolloutBatch::RecordState(int64_t e, int64_t t, const float* h, const float* c) {

@@ -29,8 +29,9 @@ struct RolloutBatch {
   int64_t image_size = 0;          // S
   int64_t action_vector_size = 0;  // V
   int64_t hidden = 0;              // H, the LSTM width
+  int64_t channels = 3;            // C: the images the network reads (ObservationInputs::channels)
 
-  std::vector<uint8_t> obs;               // [E, T, 3, S, S] depth, local map, global map
+  std::vector<uint8_t> obs;               // [E, T, C, S, S] of depth, local map, global map
   std::vector<float> action_vec;          // [E, T, V]
   std::vector<uint8_t> episode_start;     // [E, T]
   std::vector<int32_t> actions;           // [E, T]
@@ -43,21 +44,20 @@ struct RolloutBatch {
   std::vector<float> bootstrap_value;     // [E]
   std::vector<float> seq_h, seq_c;        // [E, T / L, H]
 
-  // Sizes every buffer for the given shape and zeroes it.
+  // Sizes every buffer for the given shape and zeroes it (channels: all three images unless the
+  // network's observation switches turn some off).
   void Allocate(int64_t envs, int64_t steps, int64_t seq_len, int64_t image_size, int64_t action_vector_size,
-                int64_t hidden);
+                int64_t hidden, int64_t channels = 3);
 
   int64_t samples() const { return envs * steps; }
   int64_t sequences_per_env() const { return seq_len ? steps / seq_len : 0; }
   int64_t num_sequences() const { return envs * sequences_per_env(); }
   int64_t row(int64_t e, int64_t t) const { return e * steps + t; }
-  int64_t obs_size() const { return 3 * image_size * image_size; }  // bytes of one observation
+  int64_t obs_size() const { return channels * image_size * image_size; }  // bytes of one observation
   uint8_t* obs_at(int64_t e, int64_t t) { return obs.data() + row(e, t) * obs_size(); }
   const uint8_t* obs_at(int64_t e, int64_t t) const { return obs.data() + row(e, t) * obs_size(); }
 
-  // Copies one observation (three S*S images and the action vector) into row (e, t).
-  void SetObservation(int64_t e, int64_t t, const uint8_t* depth, const uint8_t* local_map, const uint8_t* global_map,
-                      const float* action_vector);
+  float* action_vec_at(int64_t e, int64_t t) { return action_vec.data() + row(e, t) * action_vector_size; }
   // If t starts a sequence (t % seq_len == 0), stores the state entering it; otherwise nothing.
   void RecordState(int64_t e, int64_t t, const float* h, const float* c);
 };

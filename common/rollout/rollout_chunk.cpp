@@ -5,6 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "common/nn/network_config.h"
+
 namespace qs {
 namespace {
 
@@ -29,12 +31,18 @@ const char* ChunkProblemName(ChunkProblem p) {
   return "unknown";
 }
 
+ChunkShape ChunkShapeOf(const RunConfig& cfg) {
+  const nn::PolicyNetConfig net = nn::FromProto(cfg.network());
+  return {cfg.run_id(),         cfg.ppo().seq_len(), net.image_size, net.action_vector_size, net.state_size(),
+          net.n_actions,        net.inputs.channels()};
+}
+
 void ChunkFromBatchRow(const RolloutBatch& b, int64_t e, RolloutChunk* c) {
   if (b.steps != b.seq_len) throw std::invalid_argument("ChunkFromBatchRow: batch steps must equal seq_len");
   const int64_t L = b.steps, V = b.action_vector_size, H = b.hidden;
   c->Clear();
   c->set_num_steps(static_cast<int32_t>(L));
-  c->set_obs_channels(3);
+  c->set_obs_channels(static_cast<int32_t>(b.channels));
   c->set_obs_size(static_cast<int32_t>(b.image_size));
   c->set_action_vector_size(static_cast<int32_t>(V));
   c->set_lstm_hidden(static_cast<int32_t>(H));
@@ -65,12 +73,13 @@ ChunkProblem CheckChunk(const RolloutChunk& c, const ChunkShape& s, std::string*
   };
   if (c.run_id() != s.run_id) return bad(ChunkProblem::kWrongRun, "run_id '" + c.run_id() + "'");
   const int64_t L = c.num_steps();
-  if (L != s.steps || c.obs_channels() != 3 || c.obs_size() != s.image_size ||
+  if (L != s.steps || c.obs_channels() != s.channels || c.obs_size() != s.image_size ||
       c.action_vector_size() != s.action_vector_size || c.lstm_hidden() != s.hidden) {
-    return bad(ChunkProblem::kBadShape, "header shape (steps " + std::to_string(L) + ", obs_size " +
-                                            std::to_string(c.obs_size()) + ", hidden " + std::to_string(c.lstm_hidden()) + ")");
+    return bad(ChunkProblem::kBadShape, "header shape (steps " + std::to_string(L) + ", obs_channels " +
+                                            std::to_string(c.obs_channels()) + ", obs_size " + std::to_string(c.obs_size()) +
+                                            ", hidden " + std::to_string(c.lstm_hidden()) + ")");
   }
-  const size_t obs_bytes = static_cast<size_t>(L) * 3 * static_cast<size_t>(s.image_size * s.image_size);
+  const size_t obs_bytes = static_cast<size_t>(L) * static_cast<size_t>(s.channels * s.image_size * s.image_size);
   if (c.observations().size() != obs_bytes) return bad(ChunkProblem::kBadShape, "observations size");
   if (c.action_vectors_size() != L * s.action_vector_size) return bad(ChunkProblem::kBadShape, "action_vectors size");
   for (int n : {c.episode_starts_size(), c.actions_size(), c.log_probs_size(), c.values_size(), c.rewards_size(),

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "common/rollout/rollout_batch.h"
+#include "proto/config.pb.h"
 #include "proto/rollout.pb.h"
 
 namespace qs {
@@ -26,7 +27,11 @@ struct ChunkShape {
   int64_t action_vector_size = 0;  // V
   int64_t hidden = 0;              // H
   int64_t n_actions = 0;
+  int64_t channels = 3;            // C: the images the network reads (ObservationInputs::channels)
 };
+
+// The shape of the chunks of a run (its run id, seq_len and network; ConfigError for a bad network).
+ChunkShape ChunkShapeOf(const RunConfig& cfg);
 
 // Row e of batch (batch.steps == batch.seq_len) as a chunk; the caller sets ids and version.
 void ChunkFromBatchRow(const RolloutBatch& batch, int64_t e, RolloutChunk* chunk);

@@ -115,7 +115,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
   nn::PolicyNet act_net(net_cfg);
   std::vector<double> env_rate, act_rate, actor_rate;
   {
-    BatchedEnv benv(scenario, cfg.env(), envs, cfg.seeds().train_base(), 0);
+    BatchedEnv benv(scenario, cfg.env(), envs, cfg.seeds().train_base(), 0, net_cfg.inputs);
     benv.Reset();
     std::vector<int> actions(envs);
     const int steps = 128;
@@ -130,7 +130,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
   }
   {
     const int64_t S = net_cfg.image_size, V = net_cfg.action_vector_size, H = net_cfg.state_size();
-    std::vector<uint8_t> obs(envs * 3 * S * S), starts(envs, 0);
+    std::vector<uint8_t> obs(envs * net_cfg.inputs.channels() * S * S), starts(envs, 0);
     for (auto& v : obs) v = static_cast<uint8_t>(rng.NextU64());
     std::vector<float> av(envs * V, 0.5f), h(envs * H, 0.0f), c(envs * H, 0.0f), logp(envs), value(envs);
     std::vector<int32_t> action(envs);
@@ -138,17 +138,17 @@ int RunTrainBench(const std::vector<std::string>& args) {
     for (int r = 0; r <= reps; ++r) {  // the first repetition warms up the workspaces
       const double t0 = NowSeconds();
       for (int i = 0; i < calls; ++i)
-        act_net.Act({nn::PackedObs(obs.data(), av.data(), S), starts.data(), h.data(), c.data(), envs},
+        act_net.Act({nn::PackedObs(obs.data(), av.data(), S, net_cfg.inputs), starts.data(), h.data(), c.data(), envs},
                     {h.data(), c.data(), action.data(), logp.data(), value.data(), nullptr}, nn::ActMode::kSample, &rng);
       if (r > 0) act_rate.push_back(calls * envs / (NowSeconds() - t0));
     }
   }
   {
-    BatchedEnv benv(scenario, cfg.env(), envs, cfg.seeds().train_base(), 0);
+    BatchedEnv benv(scenario, cfg.env(), envs, cfg.seeds().train_base(), 0, net_cfg.inputs);
     RolloutCollector collector(&benv, &act_net, 11);
     RolloutBatch batch;
     batch.Allocate(envs, ppo.seq_len(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
-                   net_cfg.state_size());
+                   net_cfg.state_size(), net_cfg.inputs.channels());
     std::vector<FinishedEpisode> finished;
     for (int r = 0; r < reps; ++r) {
       const double t0 = NowSeconds();
@@ -169,7 +169,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
     PpoUpdater updater(ppo, &net);
     RolloutBatch batch;
     batch.Allocate(ppo.n_envs(), ppo.n_steps(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
-                   net_cfg.state_size());
+                   net_cfg.state_size(), net_cfg.inputs.channels());
     FillRandomBatch(&batch, rng);
     for (int r = 0; r < reps; ++r) {
       const UpdateStats s = updater.Update(batch);

@@ -25,7 +25,7 @@ struct StoredStep {
   int step = 0;  // within the episode, from the action vector's time-remaining entry
   int action = 0;
   float reward = 0;
-  std::string images;  // [3, S, S] uint8: depth, local map, global map
+  std::string images;  // [C, S, S] uint8: the images the run's network read (depth, local, global)
 };
 
 std::string Describe(const EpisodeRef& e) {
@@ -62,6 +62,7 @@ struct StoredEpisode {
   std::optional<EpisodeSummary> summary;
   std::map<int, StoredStep> steps;  // by step: replays or duplicates collapse
   int image_size = 0;
+  ObservationInputs inputs;  // which images the steps hold (the run's observation switches)
 };
 
 // The steps of chunk c that belong to the episode (IoError naming the file if its shapes are off).
@@ -70,7 +71,8 @@ void TakeSteps(const RolloutChunk& c, const EpisodeRef& want, const RunConfig& f
   const int S = c.obs_size(), C = c.obs_channels(), V = c.action_vector_size();
   const size_t frame_bytes = static_cast<size_t>(C) * S * S;
   // The writer's CheckChunk made these consistent; a file from elsewhere is checked here.
-  if (C != 3 || V <= kTimeRemaining || c.observations().size() != frame_bytes * c.num_steps() ||
+  const ObservationInputs inputs = ObservationInputs::From(file_run.network());
+  if (C != inputs.channels() || V <= kTimeRemaining || c.observations().size() != frame_bytes * c.num_steps() ||
       c.episode_ids_size() != c.num_steps() || c.actions_size() != c.num_steps() || c.rewards_size() != c.num_steps() ||
       c.action_vectors_size() != V * c.num_steps())
     throw IoError(where + ": chunk " + std::to_string(c.chunk_index()) + " of actor " + std::to_string(c.actor_id()) +
@@ -85,6 +87,7 @@ void TakeSteps(const RolloutChunk& c, const EpisodeRef& want, const RunConfig& f
     st.images = c.observations().substr(frame_bytes * t, frame_bytes);
     ep->steps[st.step] = std::move(st);
     ep->image_size = S;
+    ep->inputs = inputs;
     if (!ep->run) ep->run = file_run;
   }
 }
@@ -161,16 +164,25 @@ RenderResult RenderEpisode(const RenderOptions& opt) {
   result.first_step = ep.steps.begin()->first;
   result.last_step = ep.steps.rbegin()->first;
   for (const auto& [t, st] : ep.steps) {
-    const auto* img = reinterpret_cast<const uint8_t*>(st.images.data());
-    // uint8 depth is 0..255 = 0..depth_max metres (actor/env/observation.h): back to metres.
-    for (size_t i = 0; i < depth.size(); ++i) depth[i] = img[i] * (depth_max / 255.0f);
-    cv::Mat d = FitSquare(DrawDepth(depth.data(), S, S, depth_max), kTile);
-    cv::Mat local = FitSquare(DrawObservationImage(img + S * S, S, 1), kTile);
-    cv::Mat global = FitSquare(DrawObservationImage(img + 2 * S * S, S, 1), kTile);
+    // The planes present, in image order; an image the run's network did not read (an ablation)
+    // was never sent and is drawn as an empty tile.
+    const uint8_t* plane[ObservationInputs::kImages] = {nullptr, nullptr, nullptr};
+    const auto* next = reinterpret_cast<const uint8_t*>(st.images.data());
+    for (int k = 0; k < ObservationInputs::kImages; ++k)
+      if (ep.inputs.image[k]) plane[k] = next, next += S * S;
+    const cv::Mat blank(kTile, kTile, CV_8UC3, cv::Scalar(40, 40, 40));
+    cv::Mat d = blank.clone(), local = blank.clone(), global = blank.clone();
+    if (plane[0]) {
+      // uint8 depth is 0..255 = 0..depth_max metres (actor/env/observation.h): back to metres.
+      for (size_t i = 0; i < depth.size(); ++i) depth[i] = plane[0][i] * (depth_max / 255.0f);
+      d = FitSquare(DrawDepth(depth.data(), S, S, depth_max), kTile);
+    }
+    if (plane[1]) local = FitSquare(DrawObservationImage(plane[1], S, 1), kTile);
+    if (plane[2]) global = FitSquare(DrawObservationImage(plane[2], S, 1), kTile);
     cv::Mat top = TopDown(world, poses, t);
-    DrawLabel(&d, "depth", cv::Point(6, 20));
-    DrawLabel(&local, "local entropy map", cv::Point(6, 20));
-    DrawLabel(&global, "global entropy map", cv::Point(6, 20));
+    DrawLabel(&d, plane[0] ? "depth" : "depth (not read)", cv::Point(6, 20));
+    DrawLabel(&local, plane[1] ? "local entropy map" : "local map (not read)", cv::Point(6, 20));
+    DrawLabel(&global, plane[2] ? "global entropy map" : "global map (not read)", cv::Point(6, 20));
     DrawLabel(&top, "top-down track", cv::Point(6, 20));
     cv::Mat row;
     cv::hconcat(std::vector<cv::Mat>{d, local, global, top}, row);

@@ -40,13 +40,13 @@ void RunInProcessTraining(const TrainerOptions& opt, const std::function<void(co
   MetricsLog log(folder, std::nullopt);
 
   const PpoConfig& ppo = cfg.ppo();
-  BatchedEnv envs(scenario, cfg.env(), ppo.n_envs(), cfg.seeds().train_base(), opt.threads - 1);
+  BatchedEnv envs(scenario, cfg.env(), ppo.n_envs(), cfg.seeds().train_base(), opt.threads - 1, net_cfg.inputs);
   nn::PolicyNet net(net_cfg);
   PpoUpdater updater(ppo, &net);
   RolloutCollector collector(&envs, &net, DeriveSeed(ppo.seed(), 0xac7));
   RolloutBatch batch;
   batch.Allocate(ppo.n_envs(), ppo.n_steps(), ppo.seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
-                 net_cfg.state_size());
+                 net_cfg.state_size(), net_cfg.inputs.channels());
   const double start = Now();
   int64_t update = 0;
   std::vector<FinishedEpisode> finished;

@@ -73,9 +73,11 @@ UpdateStats PpoUpdater::Update(const RolloutBatch& batch) {
     err = "batch seq_len " + std::to_string(batch.seq_len) + " differs from ppo.seq_len " +
           std::to_string(cfg_.seq_len());
   if (err.empty() && (batch.hidden != net_->config().state_size() || batch.image_size != net_->config().image_size ||
-                      batch.action_vector_size != net_->config().action_vector_size))
+                      batch.action_vector_size != net_->config().action_vector_size ||
+                      batch.channels != net_->config().inputs.channels()))
     err = "batch shape (hidden " + std::to_string(batch.hidden) + ", image " + std::to_string(batch.image_size) +
-          ", action vector " + std::to_string(batch.action_vector_size) + ") does not fit the network";
+          ", channels " + std::to_string(batch.channels) + ", action vector " +
+          std::to_string(batch.action_vector_size) + ") does not fit the network";
   if (!err.empty()) return finish("malformed batch: " + err);
 
   const Advantages adv = ComputeGae(batch, cfg_.gamma(), cfg_.gae_lambda());
@@ -119,8 +121,8 @@ std::string PpoUpdater::RunEpochs(const RolloutBatch& batch, const Advantages& a
       const std::string where = "epoch " + std::to_string(epoch) + " minibatch " + std::to_string(g);
       GatherMinibatch(batch, adv, groups[g], &mb_);
       const int64_t n = mb_.samples();
-      net.Evaluate({nn::PackedObs(mb_.obs.data(), mb_.action_vec.data(), batch.image_size), mb_.episode_start.data(),
-                    mb_.h0.data(), mb_.c0.data(), mb_.steps, mb_.batch});
+      net.Evaluate({nn::PackedObs(mb_.obs.data(), mb_.action_vec.data(), batch.image_size, net.config().inputs),
+                    mb_.episode_start.data(), mb_.h0.data(), mb_.c0.data(), mb_.steps, mb_.batch});
       dlogits_.resize(static_cast<size_t>(n * A));
       dvalues_.resize(static_cast<size_t>(n));
       const PpoLossStats ls = PpoLoss<float>(loss_cfg_, n, A, net.logits(), net.values(), mb_.actions.data(),

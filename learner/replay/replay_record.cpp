@@ -6,7 +6,6 @@
 #include <vector>
 
 #include "common/error.h"
-#include "common/nn/network_config.h"
 #include "common/transport/reader.h"
 #include "common/rollout/rollout_chunk.h"
 #include "learner/replay/rollout_store.h"
@@ -35,8 +34,9 @@ RecordResult RecordRollouts(const RecordOptions& opt, Participant* participant) 
   const RunConfig run = configs.back().message;
   const int rotate_mb = opt.rotate_mb > 0 ? opt.rotate_mb : run.storage().rotate_mb();
   RolloutStore store({opt.out_dir, static_cast<uint64_t>(rotate_mb) << 20, "recorder", run});
-  const nn::PolicyNetConfig net = nn::FromProto(run.network());
-  const ChunkShape shape{opt.run, run.ppo().seq_len(), net.image_size, net.action_vector_size, net.state_size(), net.n_actions};
+  RunConfig named = run;
+  named.set_run_id(opt.run);
+  const ChunkShape shape = ChunkShapeOf(named);
   spdlog::info("recording run '{}' to {}", opt.run, opt.out_dir);
 
   std::vector<Received<RolloutChunk>> chunks;

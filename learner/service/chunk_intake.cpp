@@ -8,7 +8,8 @@ namespace qs {
 
 ChunkIntake::ChunkIntake(const ChunkShape& shape, int64_t rows, int max_policy_lag, bool lag_filter)
     : shape_(shape), rows_(rows), max_policy_lag_(max_policy_lag), lag_filter_(lag_filter) {
-  batch_.Allocate(rows, shape.steps, shape.steps, shape.image_size, shape.action_vector_size, shape.hidden);
+  batch_.Allocate(rows, shape.steps, shape.steps, shape.image_size, shape.action_vector_size, shape.hidden,
+                  shape.channels);
 }
 
 bool ChunkIntake::Offer(const RolloutChunk& c, uint64_t version, const std::string& source) {

@@ -97,10 +97,6 @@ int64_t StartingUpdate(const LearnerOptions& o, RunCheckpoints* checkpoints, Ppo
   return RunCheckpoints::WarmStart(o.warm_start, updater);
 }
 
-ChunkShape ShapeOf(const RunConfig& cfg, const nn::PolicyNetConfig& net) {
-  return {cfg.run_id(), cfg.ppo().seq_len(), net.image_size, net.action_vector_size, net.state_size(), net.n_actions};
-}
-
 }  // namespace
 
 LearnerService::Loop::Loop(const LearnerOptions& o, Participant* p)
@@ -113,7 +109,7 @@ LearnerService::Loop::Loop(const LearnerOptions& o, Participant* p)
       metrics_writer(*p, kMetricsTopic, run, "learner", tc), status_writer(*p, kStatusTopic, run, "learner", tc),
       chunk_reader(*p, kRolloutTopic, run, tc), episode_reader(*p, kEpisodeTopic, run, tc),
       status_reader(*p, kStatusTopic, run, tc),
-      intake(ShapeOf(o.config, net_cfg), BatchRows(o.config.ppo()), tc.max_policy_lag(), !o.from_replay),
+      intake(ChunkShapeOf(o.config), BatchRows(o.config.ppo()), tc.max_policy_lag(), !o.from_replay),
       side_filter(run) {
   // Chunks replayed from a store are stored already, in the run they came from: not again.
   if (cfg.storage().record_rollouts() && !opt.from_replay) {

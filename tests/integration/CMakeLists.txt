@@ -48,3 +48,10 @@ target_compile_definitions(test_replay_integration PRIVATE QS_LEARNER_BIN="$<TAR
                                                            QS_ACTOR_BIN="$<TARGET_FILE:qs-actor>"
                                                            QS_REPLAY_BIN="$<TARGET_FILE:qs-replay>")
 add_dependencies(test_replay_integration qs-learner qs-actor qs-replay)
+
+# deploy/campaign.sh end to end on two tiny presets: train, evaluate, skip what is done, stop
+# with SIGTERM and go on from the saved state with the run folders gone (about 1-2 min).
+add_test(NAME Campaign.TrainsEvaluatesAndGoesOnFromItsResultsFolder
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/campaign_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:qs-train>)
+set_tests_properties(Campaign.TrainsEvaluatesAndGoesOnFromItsResultsFolder PROPERTIES LABELS integration TIMEOUT 400)

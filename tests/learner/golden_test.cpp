@@ -1,5 +1,6 @@
 // Our network, loss, gradients and optimiser against PyTorch (tests/reference/golden_policy.bin,
-// and golden_policy_sb3.bin for the network with a first head layer and a critic LSTM; written by
+// golden_policy_sb3.bin for the network with a first head layer and a critic LSTM, and
+// golden_policy_no_depth.bin for that one without its depth branch, the depth ablation; written by
 // tests/reference/torch_reference.py in float64; see docs/network.md to regenerate).
 // Every tensor is compared and a mismatch names it; nothing here can pass silently.
 #include <gtest/gtest.h>
@@ -29,7 +30,8 @@ struct GoldenCase {
   nn::PolicyNetConfig (*config)();
 };
 const GoldenCase kCases[] = {{"Shared", "golden_policy.bin", testing::ReferenceConfig},
-                             {"Sb3HeadsAndCriticLstm", "golden_policy_sb3.bin", testing::ReferenceSb3Config}};
+                             {"Sb3HeadsAndCriticLstm", "golden_policy_sb3.bin", testing::ReferenceSb3Config},
+                             {"Sb3WithoutDepth", "golden_policy_no_depth.bin", testing::ReferenceNoDepthConfig}};
 
 class GoldenTest : public ::testing::TestWithParam<GoldenCase> {};
 INSTANTIATE_TEST_SUITE_P(Networks, GoldenTest, ::testing::ValuesIn(kCases),
@@ -88,8 +90,8 @@ struct GoldenRun {
   }
   // Evaluate, loss and backward (gradients zeroed first).
   PpoLossStats Step() {
-    net.Evaluate({nn::PackedObs(obs.data(), av.data(), cfg.image_size), starts.data(), h0.data(), c0.data(), steps,
-                  batch});
+    net.Evaluate({nn::PackedObs(obs.data(), av.data(), cfg.image_size, cfg.inputs), starts.data(), h0.data(), c0.data(),
+                  steps, batch});
     const PpoLossStats s = PpoLoss<float>(loss_cfg, n, cfg.n_actions, net.logits(), net.values(), actions.data(),
                                           old_logp.data(), adv.data(), ret.data(), dlogits.data(), dvalues.data());
     net.ZeroGrad();

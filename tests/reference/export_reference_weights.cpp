@@ -1,7 +1,8 @@
 // Writes the reduced-width PolicyNet the golden test uses (config and our initial parameters) for
 // tests/reference/torch_reference.py, which builds the same network in PyTorch from it.
-//   qs_export_reference_weights OUT.bin [sb3]
-// sb3: the variant with a first head layer and a critic LSTM (ReferenceSb3Config).
+//   qs_export_reference_weights OUT.bin [sb3 | no-depth]
+// sb3: the variant with a first head layer and a critic LSTM (ReferenceSb3Config); no-depth: that
+// variant without its depth branch (ReferenceNoDepthConfig).
 // See docs/network.md, "Regenerating the golden file".
 #include <cstdio>
 #include <cstring>
@@ -12,12 +13,14 @@
 #include "tests/reference/reference_config.h"
 
 int main(int argc, char** argv) {
-  const bool sb3 = argc == 3 && std::strcmp(argv[2], "sb3") == 0;
-  if (argc != 2 && !sb3) {
-    std::fprintf(stderr, "usage: %s OUT.bin [sb3]\n", argv[0]);
+  const char* variant = argc == 3 ? argv[2] : "";
+  if (argc < 2 || argc > 3 || (argc == 3 && std::strcmp(variant, "sb3") != 0 && std::strcmp(variant, "no-depth") != 0)) {
+    std::fprintf(stderr, "usage: %s OUT.bin [sb3 | no-depth]\n", argv[0]);
     return 2;
   }
-  const qs::nn::PolicyNetConfig cfg = sb3 ? qs::testing::ReferenceSb3Config() : qs::testing::ReferenceConfig();
+  const qs::nn::PolicyNetConfig cfg = std::strcmp(variant, "sb3") == 0        ? qs::testing::ReferenceSb3Config()
+                                      : std::strcmp(variant, "no-depth") == 0 ? qs::testing::ReferenceNoDepthConfig()
+                                                                               : qs::testing::ReferenceConfig();
   qs::nn::PolicyNet net(cfg);
   const std::vector<int64_t> c = qs::testing::ConfigVector(cfg);
   qs::testing::TensorFileWriter w;

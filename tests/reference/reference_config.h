@@ -33,12 +33,21 @@ inline nn::PolicyNetConfig ReferenceSb3Config() {
   return c;
 }
 
+// The SB3 network without the depth branch (NetworkConfig.use_depth false; the depth ablation of
+// thesis §5.3, tests/reference/golden_policy_no_depth.bin).
+inline nn::PolicyNetConfig ReferenceNoDepthConfig() {
+  nn::PolicyNetConfig c = ReferenceSb3Config();
+  c.inputs.image[0] = false;
+  return c;
+}
+
 // In the order of CONFIG_FIELDS in torch_policy.py.
 inline std::vector<int64_t> ConfigVector(const nn::PolicyNetConfig& c) {
   return {c.image_size,         c.conv1_channels,  c.conv2_channels, c.conv3_channels,
           c.encoder_features,   c.action_vector_size, c.action_features, c.lstm_hidden,
           c.head_hidden,        c.n_actions,       static_cast<int64_t>(c.init_seed),
-          c.head_hidden_first,  c.critic_lstm ? 1 : 0};
+          c.head_hidden_first,  c.critic_lstm ? 1 : 0, c.inputs.depth(), c.inputs.local_map(),
+          c.inputs.global_map(), c.inputs.action_vector};
 }
 
 }  // namespace qs::testing

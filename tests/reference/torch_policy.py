@@ -16,11 +16,29 @@ import torch.nn.functional as F
 
 CONFIG_FIELDS = ["image_size", "conv1_channels", "conv2_channels", "conv3_channels", "encoder_features",
                  "action_vector_size", "action_features", "lstm_hidden", "head_hidden", "n_actions", "init_seed",
-                 "head_hidden_first", "critic_lstm"]
+                 "head_hidden_first", "critic_lstm", "use_depth", "use_local_map", "use_global_map",
+                 "use_action_vector"]
+# Fields a golden file written before them lacks, and their value then.
+CONFIG_DEFAULTS = dict(head_hidden_first=0, critic_lstm=0, use_depth=1, use_local_map=1, use_global_map=1,
+                       use_action_vector=1)
 THESIS = dict(image_size=84, conv1_channels=32, conv2_channels=64, conv3_channels=64, encoder_features=256,
               action_vector_size=9, action_features=64, lstm_hidden=256, head_hidden=64, n_actions=6, init_seed=1,
-              head_hidden_first=0, critic_lstm=0)
+              head_hidden_first=0, critic_lstm=0, use_depth=1, use_local_map=1, use_global_map=1,
+              use_action_vector=1)
 IMAGES = ["depth", "local", "global"]
+IMAGE_SWITCHES = ["use_depth", "use_local_map", "use_global_map"]
+
+
+def config_from(values):
+    """A config dict from a file's config vector (fields it lacks take CONFIG_DEFAULTS)."""
+    cfg = dict(CONFIG_DEFAULTS)
+    cfg.update(zip(CONFIG_FIELDS, [int(v) for v in values]))
+    return cfg
+
+
+def images_read(cfg):
+    """The image names the network reads (its observation switches), in order."""
+    return [name for name, switch in zip(IMAGES, IMAGE_SWITCHES) if cfg.get(switch, 1)]
 
 
 def conv_out(size, k, s):
@@ -49,9 +67,12 @@ class TorchPolicy(nn.Module):
     def __init__(self, cfg):
         super().__init__()
         self.cfg = cfg
-        self.encoders = nn.ModuleList([Encoder(cfg) for _ in IMAGES])
-        self.action_fc = nn.Linear(cfg["action_vector_size"], cfg["action_features"])
-        concat = 3 * cfg["encoder_features"] + cfg["action_features"]
+        # An input the observation switches turn off has no branch (as in PolicyNet).
+        self.images = images_read(cfg)
+        self.encoders = nn.ModuleList([Encoder(cfg) for _ in self.images])
+        self.action_fc = (nn.Linear(cfg["action_vector_size"], cfg["action_features"])
+                          if cfg.get("use_action_vector", 1) else None)
+        concat = len(self.images) * cfg["encoder_features"] + (cfg["action_features"] if self.action_fc else 0)
         H, Hh, P = cfg["lstm_hidden"], cfg["head_hidden"], cfg.get("head_hidden_first", 0)
         self.lstm = nn.LSTM(concat, H)
         # sb3-contrib's enable_critic_lstm: the critic's own LSTM; the state is [h_actor, h_critic].
@@ -65,10 +86,12 @@ class TorchPolicy(nn.Module):
         self.critic_out = nn.Linear(Hh, 1)
 
     def features(self, obs, av):
-        """obs uint8 [N, 3, S, S], av [N, V] -> LSTM input [N, 3F + E]."""
-        x = obs.to(self.action_fc.weight.dtype) / 255.0
+        """obs uint8 [N, C, S, S] (the C images read, in order), av [N, V] -> LSTM input [N, C F + E]."""
+        x = obs.to(self.lstm.weight_ih_l0.dtype) / 255.0
         feats = [enc(x[:, k:k + 1]) for k, enc in enumerate(self.encoders)]
-        return torch.cat(feats + [F.relu(self.action_fc(av))], dim=1)
+        if self.action_fc is not None:
+            feats.append(F.relu(self.action_fc(av)))
+        return torch.cat(feats, dim=1)
 
     def forward(self, obs, av, starts, h0, c0, steps, batch):
         """Time-major minibatch (row t * batch + b). starts [N] zero the state entering that step.
@@ -108,7 +131,7 @@ class TorchPolicy(nn.Module):
     def layout(self):
         """[(name, our shape, torch parameter, to_ours, from_ours)] in PolicyNet's order."""
         out = []
-        for name, enc in zip(IMAGES, self.encoders):
+        for name, enc in zip(self.images, self.encoders):
             for conv_name in ["conv1", "conv2", "conv3"]:
                 conv = getattr(enc, conv_name)
                 oc, ic, k, _ = conv.weight.shape
@@ -120,7 +143,9 @@ class TorchPolicy(nn.Module):
                         lambda t, o=o, c3=c3, fo=fo: t.view(fo, c3, o, o).permute(0, 2, 3, 1).reshape(fo, -1),
                         lambda t, o=o, c3=c3, fo=fo: t.view(fo, o, o, c3).permute(0, 3, 1, 2).reshape(fo, -1)))
             out.append((f"{name}.fc.bias", (fo,), enc.fc.bias, None, None))
-        plain = [("action.fc.weight", self.action_fc.weight), ("action.fc.bias", self.action_fc.bias)]
+        plain = []
+        if self.action_fc is not None:
+            plain += [("action.fc.weight", self.action_fc.weight), ("action.fc.bias", self.action_fc.bias)]
         for prefix, lstm in [("lstm", self.lstm), ("critic_lstm", self.critic_lstm)]:
             if lstm is not None:
                 plain += [(f"{prefix}.weight_ih", lstm.weight_ih_l0), (f"{prefix}.weight_hh", lstm.weight_hh_l0),

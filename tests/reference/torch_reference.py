@@ -17,7 +17,7 @@ import argparse
 
 import torch
 
-from torch_policy import CONFIG_FIELDS, TorchPolicy, ppo_loss, read_tensor_file, write_tensor_file
+from torch_policy import TorchPolicy, config_from, images_read, ppo_loss, read_tensor_file, write_tensor_file
 
 STEPS, BATCH = 5, 2
 CLIP, VF, ENT, MAX_NORM, LR, ADAM_EPS, ADAM_STEPS = 0.2, 0.5, 0.01, 0.5, 1e-3, 1e-5, 3
@@ -30,7 +30,7 @@ def main():
     args = ap.parse_args()
 
     init = read_tensor_file(args.weights)
-    cfg = dict(zip(CONFIG_FIELDS, [int(v) for v in init["config"]]))  # later fields absent: 0
+    cfg = config_from(init["config"])
     torch.manual_seed(1234)
     model = TorchPolicy(cfg).double()
     model.load_flat(init["params"])
@@ -38,7 +38,7 @@ def main():
 
     S, V, A, N = cfg["image_size"], cfg["action_vector_size"], cfg["n_actions"], STEPS * BATCH
     H = cfg["lstm_hidden"] * (2 if cfg.get("critic_lstm", 0) else 1)  # the recurrent state's width
-    obs = torch.randint(0, 256, (N, 3, S, S), dtype=torch.uint8)
+    obs = torch.randint(0, 256, (N, len(images_read(cfg)), S, S), dtype=torch.uint8)
     av = torch.rand(N, V, dtype=torch.float32)
     starts = torch.zeros(N, dtype=torch.uint8)
     starts[0 * BATCH + 1] = 1  # sequence 1 begins an episode at step 0

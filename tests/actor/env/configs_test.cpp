@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "actor/env/search_env.h"
 #include "common/config/run_config.h"
@@ -13,7 +16,7 @@ namespace {
 
 TEST(RunPresetsTest, EveryShippedPresetLoadsAndRuns) {
   int found = 0;
-  for (const auto& entry : std::filesystem::directory_iterator("deploy/configs")) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator("deploy/configs")) {
     if (entry.path().extension() != ".pbtxt") continue;
     ++found;
     RunConfig cfg;
@@ -21,12 +24,38 @@ TEST(RunPresetsTest, EveryShippedPresetLoadsAndRuns) {
     // Every section and the rules between them, as every binary checks it.
     ASSERT_NO_THROW(ValidateRunConfig(cfg)) << entry.path();
     const ScenarioConfig sc = ResolveScenario(cfg.scenario());
-    EXPECT_EQ(cfg.run_id(), entry.path().stem().string()) << "run_id should match the file name";
-    SearchEnv env(sc, cfg.env());
+    const bool ablation = entry.path().parent_path().filename() == "ablations";
+    EXPECT_EQ(cfg.run_id(), (ablation ? "ablation-" : "") + entry.path().stem().string())
+        << "run_id should match the file name";
+    SearchEnv env(sc, cfg.env(), ObservationInputs::From(cfg.network()));
     env.Reset(cfg.seeds().eval_base());
     EXPECT_FALSE(env.Step(kYawLeft).info.invalid) << entry.path();
   }
-  EXPECT_EQ(found, 3);
+  EXPECT_EQ(found, 3 + 7);  // three scenarios, seven rows of the ablation study
+}
+
+// Each ablation preset is the full policy's preset with exactly the one change its row names
+// (thesis Tables 5.2 and 5.4), so the study compares like with like.
+TEST(RunPresetsTest, EachAblationChangesOnlyWhatItsNameSays) {
+  const std::pair<const char*, std::vector<std::string>> rows[] = {
+      {"no-local-map", {"network.use_local_map=false"}},
+      {"no-entropy-maps", {"network.use_local_map=false", "network.use_global_map=false"}},
+      {"no-depth", {"network.use_depth=false"}},
+      {"no-action-vector", {"network.use_action_vector=false"}},
+      {"no-time-penalty", {"env.reward.time_penalty=0"}},
+      {"no-collision-penalty", {"env.reward.collision_penalty=0"}},
+  };
+  RunConfig full;
+  LoadConfigFile("deploy/configs/ablations/full.pbtxt", &full);
+  EXPECT_EQ(full.ppo().total_steps(), 1000000);  // the matched budget B
+  EXPECT_TRUE(ObservationInputs::From(full.network()).full());
+  for (const auto& [name, changes] : rows) {
+    RunConfig cfg, expected = full;
+    LoadConfigFile(std::string("deploy/configs/ablations/") + name + ".pbtxt", &cfg);
+    ApplyOverrides(changes, &expected);
+    expected.set_run_id(cfg.run_id());
+    EXPECT_EQ(ToTextConfig(cfg), ToTextConfig(expected)) << name;
+  }
 }
 
 TEST(RunPresetsTest, PresetsMatchTheThesisScenarios) {

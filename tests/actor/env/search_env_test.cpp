@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "actor/env/batched_env.h"
 #include "common/config/scenario.h"
@@ -164,6 +166,45 @@ TEST(SearchEnvTest, SameSeedSameEpisode) {
   SearchEnv c(ScenarioPreset("varying-doorway"), DefaultEnv());
   c.Reset(100);
   EXPECT_NE(c.observation().depth, a.observation().depth);
+}
+
+// An ablated run's envs skip the images its network does not read (NetworkConfig.use_*): those
+// planes stay 0, while the images that are read, the rewards, the belief and the packed
+// observation are the same as the full env's, step for step.
+TEST(SearchEnvTest, SkippedImagesAreNotComputedAndChangeNothingElse) {
+  ObservationInputs maps_only;
+  maps_only.image[0] = false;
+  ObservationInputs depth_only;
+  depth_only.image[1] = depth_only.image[2] = false;
+  SearchEnv full(ScenarioPreset("multi-room"), DefaultEnv());
+  SearchEnv no_depth(ScenarioPreset("multi-room"), DefaultEnv(), maps_only);
+  SearchEnv no_maps(ScenarioPreset("multi-room"), DefaultEnv(), depth_only);
+  full.Reset(31);
+  no_depth.Reset(31);
+  no_maps.Reset(31);
+  const std::vector<uint8_t> zeros(84 * 84, 0);
+  Rng rng(9);
+  for (int t = 0; t < 40; ++t) {
+    const int action = static_cast<int>(rng.Below(kNumActions));
+    const StepResult rf = full.Step(action), rd = no_depth.Step(action), rm = no_maps.Step(action);
+    ASSERT_EQ(rf.reward, rd.reward);
+    ASSERT_EQ(rf.reward, rm.reward);
+    ASSERT_EQ(rf.info.mean_entropy, rd.info.mean_entropy);
+    ASSERT_EQ(rd.observation->depth, zeros);
+    ASSERT_EQ(rd.observation->local_map, rf.observation->local_map);
+    ASSERT_EQ(rd.observation->global_map, rf.observation->global_map);
+    ASSERT_EQ(rm.observation->depth, rf.observation->depth);
+    ASSERT_EQ(rm.observation->local_map, zeros);
+    ASSERT_EQ(rm.observation->global_map, zeros);
+  }
+  ASSERT_NE(full.observation().depth, zeros);  // the comparison above is not of empty images
+  // Packing keeps only the planes read, in image order.
+  std::vector<uint8_t> planes(2 * 84 * 84);
+  std::vector<float> av(kActionVectorSize);
+  PackObservation(full.observation(), maps_only, planes.data(), av.data());
+  EXPECT_TRUE(std::equal(planes.begin(), planes.begin() + 84 * 84, full.observation().local_map.begin()));
+  EXPECT_TRUE(std::equal(planes.begin() + 84 * 84, planes.end(), full.observation().global_map.begin()));
+  EXPECT_TRUE(std::equal(av.begin(), av.end(), full.observation().action_vector.begin()));
 }
 
 TEST(SearchEnvTest, SuccessTerminates) {

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "actor/env/batched_env.h"
@@ -64,6 +66,52 @@ TEST(RolloutMessagesTest, ChunksAndSummariesNameTheSameEpisodes) {
     EXPECT_EQ(s.policy_version(), s.episode_id() == 0 ? 11u : 12u);
     EXPECT_TRUE(s.seed() == 500u + s.env_id() || s.seed() == 503u + s.env_id()) << s.seed();
   }
+}
+
+// An ablated run (no depth image): the envs skip it, the chunks carry the two maps alone
+// (obs_channels 2), the learner's shape for that run accepts them, and the full network's shape
+// refuses them as bad_shape.
+TEST(RolloutMessagesTest, AnAblatedRunsChunksCarryOnlyTheImagesItsNetworkReads) {
+  RunConfig run;
+  run.set_run_id("run-a");
+  run.mutable_ppo()->set_seq_len(8);
+  run.mutable_network()->set_use_depth(false);
+  nn::PolicyNetConfig net_cfg = testing::ReferenceConfig();
+  net_cfg.inputs = ObservationInputs::From(run.network());
+  nn::PolicyNet net(net_cfg);
+  EnvConfig env_cfg;
+  env_cfg.set_max_steps(12);
+  BatchedEnv envs(ScenarioPreset("multi-room"), env_cfg, 2, 500, 0, net_cfg.inputs);
+  RolloutCollector collector(&envs, &net, 7);  // resets the envs
+  const Observation first = envs.env(0).observation();
+  EXPECT_EQ(first.depth, std::vector<uint8_t>(84 * 84, 0));  // not computed
+  RolloutBatch batch;
+  batch.Allocate(2, 8, 8, 84, 9, net_cfg.state_size(), net_cfg.inputs.channels());
+  std::vector<FinishedEpisode> finished;
+  collector.Collect(&batch, &finished);
+  RolloutMessages messages("run-a", 1, 2);
+  std::vector<RolloutChunk> chunks;
+  std::vector<EpisodeSummary> summaries;
+  messages.Build(batch, finished, 1, &chunks, &summaries);
+  ASSERT_EQ(chunks.size(), 2u);
+  ChunkShape ablated = ChunkShapeOf(run);
+  ablated.hidden = net_cfg.state_size();  // the reduced network's width, not the thesis's
+  EXPECT_EQ(ablated.channels, 2);
+  ChunkShape full = ablated;
+  full.channels = 3;
+  for (const RolloutChunk& c : chunks) {
+    EXPECT_EQ(c.obs_channels(), 2);
+    EXPECT_EQ(c.observations().size(), 8u * 2 * 84 * 84);
+    std::string detail;
+    EXPECT_EQ(CheckChunk(c, ablated, &detail), ChunkProblem::kNone) << detail;
+    EXPECT_EQ(CheckChunk(c, full, &detail), ChunkProblem::kBadShape);
+    EXPECT_NE(detail.find("obs_channels 2"), std::string::npos) << detail;
+  }
+  // Step 0's planes are env 0's first local and global maps, in that order.
+  const uint8_t* step0 = batch.obs_at(0, 0);
+  EXPECT_TRUE(std::equal(first.local_map.begin(), first.local_map.end(), step0));
+  EXPECT_TRUE(std::equal(first.global_map.begin(), first.global_map.end(), step0 + 84 * 84));
+  EXPECT_NE(first.global_map, std::vector<uint8_t>(84 * 84, 0));
 }
 
 }  // namespace

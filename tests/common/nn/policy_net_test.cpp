@@ -36,34 +36,53 @@ PolicyNetConfig TinyConfig() {
   return c;
 }
 
-// The head and critic options (NetworkConfig.head_hidden_first, critic_lstm) on the tiny network.
+// The head and critic options (NetworkConfig.head_hidden_first, critic_lstm) and the observation
+// switches of the ablation study (use_depth, use_local_map, use_global_map, use_action_vector) on
+// the tiny network.
 struct Variant {
   const char* name;
   int64_t head_hidden_first;
   bool critic_lstm;
+  ObservationInputs inputs;
 };
-const Variant kVariants[] = {{"Shared", 0, false}, {"FirstHeadLayer", 3, false}, {"CriticLstm", 0, true},
-                             {"Both", 4, true}};
+ObservationInputs Without(bool depth, bool local, bool global, bool action) {
+  ObservationInputs in;
+  in.image[0] = !depth;
+  in.image[1] = !local;
+  in.image[2] = !global;
+  in.action_vector = !action;
+  return in;
+}
+const Variant kVariants[] = {{"Shared", 0, false, {}},
+                             {"FirstHeadLayer", 3, false, {}},
+                             {"CriticLstm", 0, true, {}},
+                             {"Both", 4, true, {}},
+                             {"NoDepth", 4, true, Without(true, false, false, false)},
+                             {"NoLocalMap", 0, false, Without(false, true, false, false)},
+                             {"NoEntropyMaps", 4, true, Without(false, true, true, false)},
+                             {"NoActionVector", 4, true, Without(false, false, false, true)},
+                             {"ActionVectorOnly", 0, false, Without(true, true, true, false)}};
 
 PolicyNetConfig TinyConfig(const Variant& v) {
   PolicyNetConfig c = TinyConfig();
   c.head_hidden_first = v.head_hidden_first;
   c.critic_lstm = v.critic_lstm;
+  c.inputs = v.inputs;
   return c;
 }
 
 class PolicyNetVariantTest : public ::testing::TestWithParam<Variant> {};
-INSTANTIATE_TEST_SUITE_P(Heads, PolicyNetVariantTest, ::testing::ValuesIn(kVariants),
+INSTANTIATE_TEST_SUITE_P(Options, PolicyNetVariantTest, ::testing::ValuesIn(kVariants),
                          [](const ::testing::TestParamInfo<Variant>& i) { return std::string(i.param.name); });
 
 struct Inputs {
   int64_t steps, batch, n;
-  std::vector<uint8_t> obs;    // [N, 3, S, S]
+  std::vector<uint8_t> obs;    // [N, C, S, S], the images the network reads
   std::vector<float> av;       // [N, V]
   std::vector<uint8_t> starts; // [N]
   Inputs(const PolicyNetConfig& c, int64_t steps_, int64_t batch_, Rng& rng) : steps(steps_), batch(batch_) {
     n = steps * batch;
-    obs.resize(n * 3 * c.image_size * c.image_size);
+    obs.resize(n * c.inputs.channels() * c.image_size * c.image_size);
     for (auto& v : obs) v = static_cast<uint8_t>(rng.Below(256));
     av.resize(n * c.action_vector_size);
     for (auto& v : av) v = static_cast<float>(rng.Uniform());
@@ -111,6 +130,32 @@ TEST(PolicyNetTest, ThesisReadingLayout) {
   EXPECT_EQ(net.num_params(), 3774887 + 1116160 + 2 * 65792);
   // The shared network's tensors keep their names and order: its layout hash does not move.
   EXPECT_NE(net.layout().Hash(), PolicyNet(PolicyNetConfig{}).layout().Hash());
+}
+
+// An ablated input has no branch: no tensors, a narrower LSTM input, another layout hash. The
+// tensors that remain keep their names and shapes.
+TEST(PolicyNetTest, AblatedInputsHaveNoBranch) {
+  const PolicyNet full(PolicyNetConfig{});
+  PolicyNetConfig no_depth_cfg;
+  no_depth_cfg.inputs.image[0] = false;
+  const PolicyNet no_depth(no_depth_cfg);
+  EXPECT_EQ(no_depth_cfg.concat_features(), 2 * 256 + 64);
+  EXPECT_THROW(no_depth.layout().Find("depth.conv1.weight"), LayoutError);
+  EXPECT_THROW(no_depth.layout().Find("depth.fc.bias"), LayoutError);
+  EXPECT_EQ(no_depth.layout().Find("local.fc.weight").shape, (Shape{256, 3136}));
+  EXPECT_EQ(no_depth.layout().Find("lstm.weight_ih").shape, (Shape{1024, 576}));
+  // One encoder (874,912) fewer, and 256 LSTM input columns x 1,024 gate rows.
+  EXPECT_EQ(no_depth.num_params(), 3774887 - 874912 - 256 * 1024);
+  EXPECT_NE(no_depth.layout().Hash(), full.layout().Hash());
+
+  PolicyNetConfig no_action_cfg;
+  no_action_cfg.inputs.action_vector = false;
+  const PolicyNet no_action(no_action_cfg);
+  EXPECT_THROW(no_action.layout().Find("action.fc.weight"), LayoutError);
+  EXPECT_EQ(no_action.layout().Find("lstm.weight_ih").shape, (Shape{1024, 768}));
+  EXPECT_EQ(no_action.num_params(), 3774887 - 640 - 64 * 1024);
+  EXPECT_NE(no_action.layout().Hash(), full.layout().Hash());
+  EXPECT_NE(no_action.layout().Hash(), no_depth.layout().Hash());
 }
 
 // critic_detached: the same function as the shared network, but the value loss trains only the
@@ -180,8 +225,21 @@ TEST(PolicyNetTest, CountParametersMatchesTheLayoutAndHugeNetworksAreRefused) {
   for (const Variant& v : kVariants) {
     small.set_head_hidden_first(static_cast<int32_t>(v.head_hidden_first));
     small.set_critic_lstm(v.critic_lstm);
+    small.set_use_depth(v.inputs.depth());
+    small.set_use_local_map(v.inputs.local_map());
+    small.set_use_global_map(v.inputs.global_map());
+    small.set_use_action_vector(v.inputs.action_vector);
     EXPECT_EQ(CountParameters(small), PolicyNet(FromProto(small)).num_params()) << v.name;
   }
+  small.set_use_depth(false);
+  small.set_use_local_map(false);
+  small.set_use_global_map(false);
+  small.set_use_action_vector(false);  // a network that reads nothing
+  EXPECT_THROW(ValidateNetwork(small), ConfigError);
+  small.set_use_depth(true);
+  small.set_use_local_map(true);
+  small.set_use_global_map(true);
+  small.set_use_action_vector(true);
   small.set_critic_lstm(true);
   small.set_critic_detached(true);  // exclusive: nothing to detach from
   EXPECT_THROW(ValidateNetwork(small), ConfigError);
@@ -253,15 +311,17 @@ TEST_P(PolicyNetVariantTest, ActStepByStepReproducesEvaluate) {
   std::vector<float> h0(B * H), c0(B * H);
   for (auto& v : h0) v = static_cast<float>(rng.Uniform(-1, 1));
   for (auto& v : c0) v = static_cast<float>(rng.Uniform(-1, 1));
-  PolicyNet::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), S), in.starts.data(), h0.data(), c0.data(),
-                               in.steps, B};
+  const int64_t C = cfg.inputs.channels();
+  PolicyNet::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), S, cfg.inputs), in.starts.data(), h0.data(),
+                               c0.data(), in.steps, B};
   net.Evaluate(seq);
   std::vector<float> h = h0, c = c0, logits(B * A), logp(B), value(B);
   std::vector<int32_t> action(B);
   Rng act_rng(13);
   for (int64_t t = 0; t < in.steps; ++t) {
     const int64_t row = t * B;
-    PolicyNet::ActInput ai{PackedObs(in.obs.data() + row * 3 * S * S, in.av.data() + row * cfg.action_vector_size, S),
+    PolicyNet::ActInput ai{PackedObs(in.obs.data() + row * C * S * S, in.av.data() + row * cfg.action_vector_size, S,
+                                     cfg.inputs),
                            in.starts.data() + row, h.data(), c.data(), B};
     net.Act(ai, {h.data(), c.data(), action.data(), logp.data(), value.data(), logits.data()}, ActMode::kSample,
             &act_rng);
@@ -290,7 +350,7 @@ TEST_P(PolicyNetVariantTest, FloatAgreesWithDouble) {
   const int64_t H = cfg.state_size();
   std::vector<float> h0f(2 * H, 0.1f), c0f(2 * H, -0.2f);
   std::vector<double> h0d(h0f.begin(), h0f.end()), c0d(c0f.begin(), c0f.end());
-  const ObsView obs = PackedObs(in.obs.data(), in.av.data(), cfg.image_size);
+  const ObsView obs = PackedObs(in.obs.data(), in.av.data(), cfg.image_size, cfg.inputs);
   f.Evaluate({obs, in.starts.data(), h0f.data(), c0f.data(), in.steps, in.batch});
   d.Evaluate({obs, in.starts.data(), h0d.data(), c0d.data(), in.steps, in.batch});
   for (int64_t i = 0; i < in.n * cfg.n_actions; ++i) EXPECT_NEAR(f.logits()[i], d.logits()[i], 1e-5);
@@ -308,7 +368,7 @@ TEST_P(PolicyNetVariantTest, WholeNetworkGradientMatchesFiniteDifferences) {
   const int64_t H = cfg.state_size(), A = cfg.n_actions;
   const auto h0 = RandomVector(in.batch * H, rng), c0 = RandomVector(in.batch * H, rng);
   const auto r_logits = RandomVector(in.n * A, rng), r_values = RandomVector(in.n, rng);
-  const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), cfg.image_size),
+  const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), cfg.image_size, cfg.inputs),
                                               in.starts.data(), h0.data(), c0.data(), in.steps, in.batch};
   auto loss = [&] {
     net.Evaluate(seq);

@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "common/error.h"
 #include "tests/temp_dir.h"
@@ -61,6 +63,21 @@ TEST(WeightsIoTest, DifferentLayoutIsAClearError) {
   EXPECT_NE(err.find("layout hash"), std::string::npos) << err;
   EXPECT_NE(err.find("lstm.weight_ih"), std::string::npos) << err;  // the first tensor that differs
   EXPECT_NE(err.find("[32, 16]"), std::string::npos) << err;        // 4H x concat in the weights
+}
+
+// Weights of the full network are refused by an ablated one (and back), naming the first tensor
+// that the other network lacks or shapes differently; nothing is written.
+TEST(WeightsIoTest, AblatedAndFullLayoutsRefuseEachOther) {
+  PolicyNetConfig no_depth_cfg = Small();
+  no_depth_cfg.inputs.image[0] = false;
+  PolicyNet full(Small()), no_depth(no_depth_cfg);
+  const std::vector<float> before(no_depth.params(), no_depth.params() + no_depth.num_params());
+  const std::string err = ErrorOf(ToWeightsProto(full, 1), &no_depth);
+  EXPECT_NE(err.find("layout hash"), std::string::npos) << err;
+  EXPECT_NE(err.find("depth.conv1.weight"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << err;  // one line
+  EXPECT_TRUE(std::equal(before.begin(), before.end(), no_depth.params()));
+  EXPECT_NE(ErrorOf(ToWeightsProto(no_depth, 1), &full).find("layout hash"), std::string::npos);
 }
 
 TEST(WeightsIoTest, CorruptMessagesAreRejectedWithoutTouchingTheWeights) {
