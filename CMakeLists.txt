@@ -36,6 +36,7 @@ find_package(Protobuf REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(spdlog REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(zstd REQUIRED)  # compressed observations in chunks (common/rollout/obs_codec.h)
 
 add_subdirectory(proto)
 add_subdirectory(common)

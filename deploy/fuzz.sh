@@ -11,7 +11,7 @@ cmake -S tests/fuzz -B build/fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYP
 cmake --build build/fuzz -j"$jobs"
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 status=0
-for target in envelope weights run_config record; do
+for target in envelope weights run_config record obs_payload; do
   corpus="build/fuzz/corpus/$target"   # a working copy: what the run adds stays out of the repo
   findings="build/fuzz/findings/$target"
   mkdir -p "$corpus" "$findings"

@@ -11,7 +11,7 @@ packages=(
   libeigen3-dev libembree-dev
   cyclonedds-dev cyclonedds-tools
   libprotobuf-dev protobuf-compiler
-  libopencv-dev libspdlog-dev
+  libopencv-dev libspdlog-dev libzstd-dev
   libgtest-dev libgmock-dev
   gnuplot-nox
   iproute2 procps

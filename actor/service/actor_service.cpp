@@ -193,7 +193,7 @@ void ActorService::Run() {
   loop.chunks = std::make_unique<Writer<RolloutChunk>>(*participant_, kRolloutTopic, opt_.run_id, loop.source, transport_);
   loop.episodes =
       std::make_unique<Writer<EpisodeSummary>>(*participant_, kEpisodeTopic, opt_.run_id, loop.source, transport_);
-  RolloutMessages messages(opt_.run_id, opt_.actor_id, opt_.envs);
+  RolloutMessages messages(opt_.run_id, opt_.actor_id, opt_.envs, ObsEncodingOf(cfg.transport()));
   uint64_t logged_version = UINT64_MAX;  // weights last named in the debug log
   loop.last_beat = Clock::now();
   while (!participant_->shutdown_requested()) {

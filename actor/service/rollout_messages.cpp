@@ -7,8 +7,8 @@
 
 namespace qs {
 
-RolloutMessages::RolloutMessages(std::string run_id, uint32_t actor_id, int envs)
-    : run_id_(std::move(run_id)), actor_id_(actor_id), chunk_index_(envs, 0), episode_id_(envs, 0) {}
+RolloutMessages::RolloutMessages(std::string run_id, uint32_t actor_id, int envs, const ObsEncoding& encoding)
+    : run_id_(std::move(run_id)), actor_id_(actor_id), encoding_(encoding), chunk_index_(envs, 0), episode_id_(envs, 0) {}
 
 void RolloutMessages::Build(const RolloutBatch& batch, const std::vector<FinishedEpisode>& finished, uint64_t version,
                             std::vector<RolloutChunk>* chunks, std::vector<EpisodeSummary>* summaries) {
@@ -19,7 +19,7 @@ void RolloutMessages::Build(const RolloutBatch& batch, const std::vector<Finishe
   std::vector<std::deque<uint64_t>> ended(static_cast<size_t>(envs));
   for (int64_t e = 0; e < envs; ++e) {
     RolloutChunk& chunk = (*chunks)[e];
-    ChunkFromBatchRow(batch, e, &chunk);
+    ChunkFromBatchRow(batch, e, encoding_, &chunk);
     chunk.set_run_id(run_id_);
     chunk.set_actor_id(actor_id_);
     chunk.set_env_id(static_cast<uint32_t>(e));

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "actor/service/rollout_collector.h"
+#include "common/rollout/obs_codec.h"
 #include "common/rollout/rollout_batch.h"
 #include "proto/episode.pb.h"
 #include "proto/rollout.pb.h"
@@ -19,7 +20,8 @@ namespace qs {
 
 class RolloutMessages {
  public:
-  RolloutMessages(std::string run_id, uint32_t actor_id, int envs);
+  // encoding: how the chunks' observations are encoded (the run's transport.obs_codec).
+  RolloutMessages(std::string run_id, uint32_t actor_id, int envs, const ObsEncoding& encoding);
 
   // batch: envs rows of one chunk each (steps == seq_len); finished: the episodes that ended in
   // it, in the order the collector reports them. Fills chunks (one per env) and summaries (one
@@ -30,6 +32,7 @@ class RolloutMessages {
  private:
   std::string run_id_;
   uint32_t actor_id_;
+  ObsEncoding encoding_;
   std::vector<uint64_t> chunk_index_, episode_id_;  // [envs]: the next chunk's, the current episode's
 };
 

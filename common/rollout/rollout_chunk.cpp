@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 #include "common/nn/network_config.h"
@@ -27,6 +26,9 @@ const char* ChunkProblemName(ChunkProblem p) {
     case ChunkProblem::kBadShape: return "bad_shape";
     case ChunkProblem::kNonFinite: return "non_finite";
     case ChunkProblem::kBadValue: return "bad_value";
+    case ChunkProblem::kCorruptPayload: return "corrupt_payload";
+    case ChunkProblem::kPayloadSize: return "payload_size";
+    case ChunkProblem::kPayloadClaim: return "payload_claim";
   }
   return "unknown";
 }
@@ -37,7 +39,26 @@ ChunkShape ChunkShapeOf(const RunConfig& cfg) {
           net.n_actions,        net.inputs.channels()};
 }
 
-void ChunkFromBatchRow(const RolloutBatch& b, int64_t e, RolloutChunk* c) {
+namespace {
+
+ChunkProblem FromPayload(PayloadProblem p) {
+  switch (p) {
+    case PayloadProblem::kNone: return ChunkProblem::kNone;
+    case PayloadProblem::kCorrupt: return ChunkProblem::kCorruptPayload;
+    case PayloadProblem::kSize: return ChunkProblem::kPayloadSize;
+    case PayloadProblem::kClaim: return ChunkProblem::kPayloadClaim;
+  }
+  return ChunkProblem::kCorruptPayload;
+}
+
+size_t ObservationBytes(const RolloutChunk& c) {
+  return static_cast<size_t>(c.num_steps()) * static_cast<size_t>(c.obs_channels()) *
+         static_cast<size_t>(c.obs_size()) * static_cast<size_t>(c.obs_size());
+}
+
+}  // namespace
+
+void ChunkFromBatchRow(const RolloutBatch& b, int64_t e, const ObsEncoding& encoding, RolloutChunk* c) {
   if (b.steps != b.seq_len) throw std::invalid_argument("ChunkFromBatchRow: batch steps must equal seq_len");
   const int64_t L = b.steps, V = b.action_vector_size, H = b.hidden;
   c->Clear();
@@ -46,7 +67,8 @@ void ChunkFromBatchRow(const RolloutBatch& b, int64_t e, RolloutChunk* c) {
   c->set_obs_size(static_cast<int32_t>(b.image_size));
   c->set_action_vector_size(static_cast<int32_t>(V));
   c->set_lstm_hidden(static_cast<int32_t>(H));
-  c->set_observations(b.obs_at(e, 0), static_cast<size_t>(L * b.obs_size()));
+  c->set_obs_codec(encoding.codec);
+  EncodeObservations(b.obs_at(e, 0), static_cast<size_t>(L * b.obs_size()), encoding, c->mutable_observations());
   const int64_t r0 = b.row(e, 0);
   c->mutable_action_vectors()->Add(b.action_vec.begin() + r0 * V, b.action_vec.begin() + (r0 + L) * V);
   for (int64_t t = 0; t < L; ++t) {
@@ -80,7 +102,12 @@ ChunkProblem CheckChunk(const RolloutChunk& c, const ChunkShape& s, std::string*
                                             ", hidden " + std::to_string(c.lstm_hidden()) + ")");
   }
   const size_t obs_bytes = static_cast<size_t>(L) * static_cast<size_t>(s.channels * s.image_size * s.image_size);
-  if (c.observations().size() != obs_bytes) return bad(ChunkProblem::kBadShape, "observations size");
+  if (c.obs_codec() == OBS_RAW && c.observations().size() != obs_bytes)
+    return bad(ChunkProblem::kBadShape, "observations size");
+  const ChunkProblem claim = FromPayload(CheckPayloadClaim(c.obs_codec(), c.observations(), obs_bytes));
+  if (claim != ChunkProblem::kNone)
+    return bad(claim, "compressed observations: " + std::string(ChunkProblemName(claim)) + " (the shape holds " +
+                          std::to_string(obs_bytes) + " bytes)");
   if (c.action_vectors_size() != L * s.action_vector_size) return bad(ChunkProblem::kBadShape, "action_vectors size");
   for (int n : {c.episode_starts_size(), c.actions_size(), c.log_probs_size(), c.values_size(), c.rewards_size(),
                 c.terminated_size(), c.truncated_size(), c.truncation_values_size()}) {
@@ -100,10 +127,12 @@ ChunkProblem CheckChunk(const RolloutChunk& c, const ChunkShape& s, std::string*
   return ChunkProblem::kNone;
 }
 
-void CopyChunkToBatchRow(const RolloutChunk& c, int64_t row, RolloutBatch* b) {
+ChunkProblem CopyChunkToBatchRow(const RolloutChunk& c, int64_t row, RolloutBatch* b) {
   const int64_t L = b->steps, V = b->action_vector_size, H = b->hidden;
   const int64_t r0 = b->row(row, 0);
-  std::memcpy(b->obs_at(row, 0), c.observations().data(), c.observations().size());
+  const ChunkProblem decoded = FromPayload(
+      DecodeObservations(c.obs_codec(), c.observations(), b->obs_at(row, 0), static_cast<size_t>(L * b->obs_size())));
+  if (decoded != ChunkProblem::kNone) return decoded;
   std::copy(c.action_vectors().begin(), c.action_vectors().end(), b->action_vec.begin() + r0 * V);
   for (int64_t t = 0; t < L; ++t) {
     const int64_t r = r0 + t;
@@ -119,6 +148,15 @@ void CopyChunkToBatchRow(const RolloutChunk& c, int64_t row, RolloutBatch* b) {
   b->bootstrap_value[row] = c.bootstrap_value();
   std::copy(c.initial_h().begin(), c.initial_h().end(), b->seq_h.begin() + row * H);
   std::copy(c.initial_c().begin(), c.initial_c().end(), b->seq_c.begin() + row * H);
+  return ChunkProblem::kNone;
+}
+
+ChunkProblem DecodeChunkObservations(const RolloutChunk& c, std::string* out) {
+  const size_t bytes = ObservationBytes(c);
+  const ChunkProblem claim = FromPayload(CheckPayloadClaim(c.obs_codec(), c.observations(), bytes));
+  if (claim != ChunkProblem::kNone) return claim;
+  out->resize(bytes);
+  return FromPayload(DecodeObservations(c.obs_codec(), c.observations(), reinterpret_cast<uint8_t*>(out->data()), bytes));
 }
 
 }  // namespace qs

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/rollout/obs_codec.h"
 #include "common/rollout/rollout_batch.h"
 #include "proto/config.pb.h"
 #include "proto/rollout.pb.h"
@@ -16,7 +17,10 @@
 namespace qs {
 
 // Why the learner refused a chunk (counted per reason in TrainingMetrics.dropped).
-enum class ChunkProblem { kNone, kWrongRun, kBadShape, kNonFinite, kBadValue };
+enum class ChunkProblem {
+  kNone, kWrongRun, kBadShape, kNonFinite, kBadValue,
+  kCorruptPayload, kPayloadSize, kPayloadClaim,  // the observations' payload (obs_codec.h)
+};
 const char* ChunkProblemName(ChunkProblem p);
 
 // The shape every accepted chunk must have (the learner's network and run).
@@ -33,14 +37,20 @@ struct ChunkShape {
 // The shape of the chunks of a run (its run id, seq_len and network; ConfigError for a bad network).
 ChunkShape ChunkShapeOf(const RunConfig& cfg);
 
-// Row e of batch (batch.steps == batch.seq_len) as a chunk; the caller sets ids and version.
-void ChunkFromBatchRow(const RolloutBatch& batch, int64_t e, RolloutChunk* chunk);
+// Row e of batch (batch.steps == batch.seq_len) as a chunk, its observations encoded once as
+// `encoding` says; the caller sets ids and version.
+void ChunkFromBatchRow(const RolloutBatch& batch, int64_t e, const ObsEncoding& encoding, RolloutChunk* chunk);
 
-// kNone if the chunk can be trained on; otherwise the first problem, with detail (for logs).
+// kNone if the chunk can be trained on as far as its header, fields and payload claim tell;
+// otherwise the first problem, with detail (for logs). Decodes nothing.
 ChunkProblem CheckChunk(const RolloutChunk& chunk, const ChunkShape& shape, std::string* detail);
 
 // Copies a chunk that passed CheckChunk into row `row` of batch (Allocate()d with steps and
-// seq_len equal to the chunk's L).
-void CopyChunkToBatchRow(const RolloutChunk& chunk, int64_t row, RolloutBatch* batch);
+// seq_len equal to the chunk's L), decoding its observations straight into the row. A payload
+// that fails to decode returns its problem (the row is then partly written and must not be used).
+ChunkProblem CopyChunkToBatchRow(const RolloutChunk& chunk, int64_t row, RolloutBatch* batch);
+
+// The chunk's observations [L, C, S, S] decoded into *out (replay; CheckChunk's shapes assumed).
+ChunkProblem DecodeChunkObservations(const RolloutChunk& chunk, std::string* out);
 
 }  // namespace qs

@@ -47,6 +47,9 @@ void ValidateTransport(const TransportConfig& cfg) {
   RequireRange("transport.liveliness_lease_s", cfg.liveliness_lease_s(), 0.05f, 36000.0f);
   Require(cfg.liveliness_lease_s() > cfg.heartbeat_period_s(), "transport.liveliness_lease_s",
           cfg.liveliness_lease_s(), "must be longer than transport.heartbeat_period_s");
+  Require(cfg.obs_codec() == "zstd" || cfg.obs_codec() == "none", "transport.obs_codec", "\"" + cfg.obs_codec() + "\"",
+          "must be zstd or none");
+  RequireRange("transport.zstd_level", cfg.zstd_level(), 1, 19);
   for (const std::string& peer : SplitPeers(cfg.peers())) {
     for (char c : peer) Require(IsPeerChar(c), "transport.peers", peer, "a host name or address (with :port)");
   }

@@ -10,5 +10,6 @@ int RunEnvBench(const std::vector<std::string>& args);  // env_bench.cpp
 int RunNnBench(const std::vector<std::string>& args);   // nn_bench.cpp
 int RunTransportBench(const std::vector<std::string>& args);  // transport_bench.cpp
 int RunTrainBench(const std::vector<std::string>& args);      // train_bench.cpp
+int RunCodecBench(const std::vector<std::string>& args);      // codec_bench.cpp
 
 }  // namespace qs::bench

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
       {"nn", qs::bench::RunNnBench},
       {"transport", qs::bench::RunTransportBench},
       {"train", qs::bench::RunTrainBench},
+      {"codec", qs::bench::RunCodecBench},
   };
   auto usage = [&] {
     std::fprintf(stderr, "usage: qs-bench <what> [options]   (qs-bench <what> --help for its options)\n  what:");

@@ -136,11 +136,14 @@ int Main(int argc, char** argv) {
                 x.episodes().episodes(), x.episodes().mean_return(), x.episodes().success_rate(),
                 x.episodes().mean_final_entropy(), x.episodes().mean_invalid_actions(),
                 static_cast<unsigned long>(episodes_seen));
-    std::printf("dropped  stale %lu  bad shape %lu  non-finite %lu  bad value %lu  wrong run %lu  unparsable %lu  lost %lu   lag %.2f (max %u)\n",
+    std::printf("dropped  stale %lu  bad shape %lu  non-finite %lu  bad value %lu  wrong run %lu  unparsable %lu  lost %lu  "
+                "payload corrupt/size/claim %lu/%lu/%lu   lag %.2f (max %u)\n",
                 static_cast<unsigned long>(x.dropped().stale()), static_cast<unsigned long>(x.dropped().bad_shape()),
                 static_cast<unsigned long>(x.dropped().non_finite()), static_cast<unsigned long>(x.dropped().bad_value()),
                 static_cast<unsigned long>(x.dropped().wrong_run()), static_cast<unsigned long>(x.dropped().unparsable()),
-                static_cast<unsigned long>(x.dropped().lost()), x.mean_policy_lag(), x.max_policy_lag());
+                static_cast<unsigned long>(x.dropped().lost()), static_cast<unsigned long>(x.dropped().corrupt_payload()),
+                static_cast<unsigned long>(x.dropped().payload_size()), static_cast<unsigned long>(x.dropped().payload_claim()),
+                x.mean_policy_lag(), x.max_policy_lag());
     std::printf("actors   %-6s %-20s %-8s %-5s %-10s %-8s %s\n", "id", "host", "pid", "envs", "steps/s", "version", "last heartbeat");
     for (const auto& [id, a] : actors) {
       std::printf("         %-6u %-20s %-8ld %-5u %-10.0f v%-7lu %.1f s ago (%s)\n", id, a.first.host().c_str(),

@@ -14,6 +14,7 @@
 #include "actor/tools/draw.h"
 #include "actor/world/generate_world.h"
 #include "common/error.h"
+#include "common/rollout/rollout_chunk.h"
 #include "learner/replay/rollout_files.h"
 
 namespace qs {
@@ -72,11 +73,18 @@ void TakeSteps(const RolloutChunk& c, const EpisodeRef& want, const RunConfig& f
   const size_t frame_bytes = static_cast<size_t>(C) * S * S;
   // The writer's CheckChunk made these consistent; a file from elsewhere is checked here.
   const ObservationInputs inputs = ObservationInputs::From(file_run.network());
-  if (C != inputs.channels() || V <= kTimeRemaining || c.observations().size() != frame_bytes * c.num_steps() ||
-      c.episode_ids_size() != c.num_steps() || c.actions_size() != c.num_steps() || c.rewards_size() != c.num_steps() ||
+  std::string frames;  // [L, C, S, S], decoded (stored chunks are kept as received: raw or zstd)
+  // Sizes from the file's own run config bound what decoding may write.
+  if (C != inputs.channels() || S != file_run.network().image_size() || c.num_steps() != file_run.ppo().seq_len() ||
+      V <= kTimeRemaining || c.episode_ids_size() != c.num_steps() ||
+      c.actions_size() != c.num_steps() || c.rewards_size() != c.num_steps() ||
       c.action_vectors_size() != V * c.num_steps())
     throw IoError(where + ": chunk " + std::to_string(c.chunk_index()) + " of actor " + std::to_string(c.actor_id()) +
                   " has inconsistent shapes");
+  const ChunkProblem decoded = DecodeChunkObservations(c, &frames);
+  if (decoded != ChunkProblem::kNone)
+    throw IoError(where + ": chunk " + std::to_string(c.chunk_index()) + " of actor " + std::to_string(c.actor_id()) +
+                  " has unreadable observations (" + ChunkProblemName(decoded) + ")");
   const int max_steps = file_run.env().max_steps();
   for (int t = 0; t < c.num_steps(); ++t) {
     if (c.episode_ids(t) != want.episode) continue;
@@ -84,7 +92,7 @@ void TakeSteps(const RolloutChunk& c, const EpisodeRef& want, const RunConfig& f
     st.step = static_cast<int>(std::lround(max_steps * (1.0 - c.action_vectors(t * V + kTimeRemaining))));
     st.action = c.actions(t);
     st.reward = c.rewards(t);
-    st.images = c.observations().substr(frame_bytes * t, frame_bytes);
+    st.images = frames.substr(frame_bytes * t, frame_bytes);
     ep->steps[st.step] = std::move(st);
     ep->image_size = S;
     ep->inputs = inputs;

@@ -12,33 +12,44 @@ ChunkIntake::ChunkIntake(const ChunkShape& shape, int64_t rows, int max_policy_l
                   shape.channels);
 }
 
-bool ChunkIntake::Offer(const RolloutChunk& c, uint64_t version, const std::string& source) {
-  const ChunkProblem problem = CheckChunk(c, shape_, &detail_);
+bool ChunkIntake::Refuse(ChunkProblem problem, const std::string& source) {
   switch (problem) {
-    case ChunkProblem::kNone: break;
+    case ChunkProblem::kNone: return false;
     case ChunkProblem::kWrongRun: dropped_.set_wrong_run(dropped_.wrong_run() + 1); break;
     case ChunkProblem::kBadShape: dropped_.set_bad_shape(dropped_.bad_shape() + 1); break;
     case ChunkProblem::kNonFinite: dropped_.set_non_finite(dropped_.non_finite() + 1); break;
     case ChunkProblem::kBadValue: dropped_.set_bad_value(dropped_.bad_value() + 1); break;
+    case ChunkProblem::kCorruptPayload: dropped_.set_corrupt_payload(dropped_.corrupt_payload() + 1); break;
+    case ChunkProblem::kPayloadSize: dropped_.set_payload_size(dropped_.payload_size() + 1); break;
+    case ChunkProblem::kPayloadClaim: dropped_.set_payload_claim(dropped_.payload_claim() + 1); break;
   }
-  if (problem != ChunkProblem::kNone) {
-    spdlog::debug("dropped chunk from {}: {} ({})", source, ChunkProblemName(problem), detail_);
-    return false;
+  spdlog::debug("dropped chunk from {}: {} ({})", source, ChunkProblemName(problem), detail_);
+  return true;
+}
+
+bool ChunkIntake::Offer(const RolloutChunk& c, uint64_t version, const std::string& source) {
+  if (Refuse(CheckChunk(c, shape_, &detail_), source)) return false;
+  if (full()) return false;  // the caller takes no more than needed(); kept safe all the same
+  const bool stale = lag_filter_ && (c.policy_version() > version ||
+                                     version - c.policy_version() > static_cast<uint64_t>(max_policy_lag_));
+  // Decoded straight into the next row; a payload that fails is refused as the checks' problems
+  // are (the row is not taken, the chunk index not counted).
+  if (!stale) {
+    detail_ = "decoding the observations";
+    if (Refuse(CopyChunkToBatchRow(c, filled_, &batch_), source)) return false;
   }
   uint64_t& expected = next_chunk_[{c.actor_id(), c.env_id()}];
   if (c.chunk_index() > expected) dropped_.set_lost(dropped_.lost() + (c.chunk_index() - expected));
   expected = c.chunk_index() + 1;
-  if (lag_filter_ && (c.policy_version() > version ||
-                      version - c.policy_version() > static_cast<uint64_t>(max_policy_lag_))) {
+  if (stale) {
     dropped_.set_stale(dropped_.stale() + 1);
     return false;
   }
-  if (full()) return false;  // the caller takes no more than needed(); kept safe all the same
   // Replayed chunks may come from versions this learner never had (another run's future).
   const uint32_t lag = c.policy_version() > version ? 0 : static_cast<uint32_t>(version - c.policy_version());
   lag_sum_ += lag;
   lag_max_ = std::max(lag_max_, lag);
-  CopyChunkToBatchRow(c, filled_++, &batch_);
+  ++filled_;
   ActorChunks& a = sources_[c.actor_id()];
   ++a.chunks;
   a.min_version = std::min<uint64_t>(a.min_version, c.policy_version());

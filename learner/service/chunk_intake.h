@@ -48,6 +48,9 @@ class ChunkIntake {
   void StartNextBatch();
 
  private:
+  // Counts a refusal under its reason and logs it; false for kNone.
+  bool Refuse(ChunkProblem problem, const std::string& source);
+
   struct ActorChunks {
     uint64_t chunks = 0, min_version = UINT64_MAX, max_version = 0;
   };

@@ -23,7 +23,9 @@ std::string MetricsJson(const TrainingMetrics& m) {
      << ", \"mean_final_entropy\": " << e.mean_final_entropy() << ", \"mean_invalid_actions\": " << e.mean_invalid_actions()
      << ", \"actors_alive\": " << m.actors_alive() << ", \"dropped\": {\"unparsable\": " << d.unparsable()
      << ", \"wrong_run\": " << d.wrong_run() << ", \"bad_shape\": " << d.bad_shape() << ", \"non_finite\": " << d.non_finite()
-     << ", \"bad_value\": " << d.bad_value() << ", \"stale\": " << d.stale() << ", \"lost\": " << d.lost() << "}";
+     << ", \"bad_value\": " << d.bad_value() << ", \"stale\": " << d.stale() << ", \"lost\": " << d.lost()
+     << ", \"corrupt_payload\": " << d.corrupt_payload() << ", \"payload_size\": " << d.payload_size()
+     << ", \"payload_claim\": " << d.payload_claim() << "}";
   const RejectedInput& x = m.rejected();
   os << ", \"rejected\": {\"episode_unparsable\": " << x.episode_unparsable() << ", \"episode_wrong_run\": "
      << x.episode_wrong_run() << ", \"episode_bad_value\": " << x.episode_bad_value() << ", \"status_unparsable\": "

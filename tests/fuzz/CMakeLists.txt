@@ -11,6 +11,7 @@ endif()
 get_filename_component(QS_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 find_package(Protobuf REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # common/nn/tensor.h (ShapeString) includes it
+find_package(zstd REQUIRED)  # compressed observations (common/rollout/obs_codec.cpp)
 
 set(san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 add_compile_options(${san} -fsanitize=fuzzer-no-link)
@@ -40,6 +41,7 @@ add_library(qs_fuzz_parsers STATIC ${pb_sources} ${CMAKE_BINARY_DIR}/builtin_pro
   ${QS_ROOT}/common/config/env_config.cpp
   ${QS_ROOT}/common/config/storage_config.cpp
   ${QS_ROOT}/common/config/run_config.cpp
+  ${QS_ROOT}/common/config/observation_inputs.cpp
   ${QS_ROOT}/common/io/crc32c.cpp
   ${QS_ROOT}/common/io/posix_file.cpp
   ${QS_ROOT}/common/io/record_file.cpp
@@ -51,11 +53,12 @@ add_library(qs_fuzz_parsers STATIC ${pb_sources} ${CMAKE_BINARY_DIR}/builtin_pro
   ${QS_ROOT}/common/transport/transport_config.cpp
   ${QS_ROOT}/common/config/ppo_config.cpp
   ${QS_ROOT}/common/rollout/rollout_batch.cpp
-  ${QS_ROOT}/common/rollout/rollout_chunk.cpp)
+  ${QS_ROOT}/common/rollout/rollout_chunk.cpp
+  ${QS_ROOT}/common/rollout/obs_codec.cpp)
 target_include_directories(qs_fuzz_parsers PUBLIC ${QS_ROOT} ${CMAKE_BINARY_DIR})
-target_link_libraries(qs_fuzz_parsers PUBLIC protobuf::libprotobuf Eigen3::Eigen)
+target_link_libraries(qs_fuzz_parsers PUBLIC protobuf::libprotobuf Eigen3::Eigen zstd::libzstd_shared)
 
-foreach(t envelope weights run_config record)
+foreach(t envelope weights run_config record obs_payload)
   add_executable(${t}_fuzz ${t}_fuzz.cpp)
   target_link_libraries(${t}_fuzz PRIVATE qs_fuzz_parsers)
   target_link_options(${t}_fuzz PRIVATE -fsanitize=fuzzer)

@@ -37,9 +37,19 @@ def packed_varints(field, values):
     return ld(field, b"".join(varint(v) for v in values))
 
 
-def chunk(steps=4, image=36, vector=9, hidden=4):  # the shape envelope_fuzz.cpp checks against
+def zstd_rle_frame(n, byte=0):
+    """A zstd frame (RFC 8878) of n copies of one byte: single segment, content size in the header,
+    one RLE block, no checksum. 256 <= n < 65792 (the 2-byte content-size field)."""
+    fhd = (1 << 6) | (1 << 5)  # FCS field 2 bytes, single segment
+    block = 1 | (1 << 1) | (n << 3)  # last block, RLE, n bytes
+    return b"\x28\xb5\x2f\xfd" + bytes([fhd]) + struct.pack("<H", n - 256) + struct.pack("<I", block)[:3] + bytes([byte])
+
+
+def chunk(steps=4, image=36, vector=9, hidden=4, zstd=False):  # the shape envelope_fuzz.cpp checks against
+    planes = steps * 3 * image * image
+    obs = ld(11, zstd_rle_frame(planes)) + vint(25, 1) if zstd else ld(11, bytes(planes))
     return (ld(1, b"fuzz") + vint(6, steps) + vint(7, 3) + vint(8, image) + vint(9, vector) + vint(10, hidden)
-            + ld(11, bytes(steps * 3 * image * image)) + floats(12, [0.0] * steps * vector)
+            + obs + floats(12, [0.0] * steps * vector)
             + packed_varints(13, [1] + [0] * (steps - 1)) + packed_varints(15, [0, 1, 2, 5])
             + floats(16, [-1.0] * steps) + floats(17, [0.5] * steps) + floats(18, [0.1] * steps)
             + packed_varints(19, [0] * steps) + packed_varints(20, [0] * steps) + floats(21, [0.0] * steps)
@@ -102,6 +112,9 @@ def write(target, name, data):
 
 write("envelope", "chunk_xcdr1", envelope(chunk()))
 write("envelope", "chunk_xcdr2", envelope(chunk(), kind=7))
+write("envelope", "chunk_zstd", envelope(chunk(zstd=True)))
+write("obs_payload", "rle_frame", zstd_rle_frame(4 * 3 * 36 * 36, 7))
+write("obs_payload", "two_frames", zstd_rle_frame(4 * 3 * 36 * 18, 1) + zstd_rle_frame(4 * 3 * 36 * 18, 2))
 write("envelope", "episode", envelope(ld(1, b"fuzz") + vint(7, 20) + ld(13, floats(1, [1.0]))))
 write("weights", "valid", weights())
 write("run_config", "tiny", b"ppo.seq_len=16\n" + open(os.path.join(HERE, "tiny.pbtxt"), "rb").read())

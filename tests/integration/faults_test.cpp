@@ -48,7 +48,7 @@ RolloutChunk WellFormedChunk(const RunConfig& cfg, uint32_t actor_id, uint64_t i
   RolloutBatch batch;
   batch.Allocate(1, L, L, net.image_size, net.action_vector_size, net.lstm_hidden);
   RolloutChunk c;
-  ChunkFromBatchRow(batch, 0, &c);
+  ChunkFromBatchRow(batch, 0, ObsEncodingOf(cfg.transport()), &c);
   c.set_run_id(cfg.run_id());
   c.set_actor_id(actor_id);
   c.set_chunk_index(index);

@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "common/config/text_config.h"
 #include "common/nn/network_config.h"
@@ -20,6 +21,7 @@
 #include "proto/episode.pb.h"
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
+#include "tests/rollout_payloads.h"
 #include "tests/temp_dir.h"
 
 namespace qs {
@@ -125,7 +127,7 @@ TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
     RolloutBatch b;
     b.Allocate(1, cfg.ppo().seq_len(), cfg.ppo().seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
                net_cfg.lstm_hidden);
-    ChunkFromBatchRow(b, 0, &good_chunk);
+    ChunkFromBatchRow(b, 0, ObsEncoding{}, &good_chunk);
     good_chunk.set_run_id(run);
     good_chunk.set_actor_id(777);
   }
@@ -148,26 +150,50 @@ TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
   chunk_variant([](RolloutChunk* c) { c->set_bootstrap_value(-std::numeric_limits<float>::infinity()); });
   chunk_variant([](RolloutChunk* c) { c->set_actions(0, 99); });
   chunk_variant([](RolloutChunk* c) { c->set_log_probs(1, 5.0f); });
+  // Compressed observations (transport.obs_codec zstd) that lie: garbage, a frame of fewer bytes
+  // than the shape, and a header claiming 4 GB.
+  const size_t obs_bytes = static_cast<size_t>(cfg.ppo().seq_len()) * 3 * net_cfg.image_size * net_cfg.image_size;
+  chunk_variant([](RolloutChunk* c) { c->set_obs_codec(OBS_ZSTD), c->set_observations("\x28\xb5\x2f\xfd garbage"); });
+  chunk_variant([&](RolloutChunk* c) {
+    const std::vector<uint8_t> fewer(obs_bytes / 2, 0);
+    c->set_obs_codec(OBS_ZSTD);
+    EncodeObservations(fewer.data(), fewer.size(), ObsEncoding{OBS_ZSTD, 1}, c->mutable_observations());
+  });
+  chunk_variant([](RolloutChunk* c) {
+    c->set_obs_codec(OBS_ZSTD);
+    c->set_observations(testing::ZstdFrameClaiming(1 << 17, uint64_t{1} << 32));
+  });
+  RolloutBatch scratch;  // where the learner would decode a chunk that passes the checks
+  scratch.Allocate(1, cfg.ppo().seq_len(), cfg.ppo().seq_len(), net_cfg.image_size, net_cfg.action_vector_size,
+                   net_cfg.lstm_hidden);
   for (const Bytes& p : chunks) {
     RolloutChunk c;
     if (p.empty() || !c.ParseFromString(p)) {
       want_chunks.set_unparsable(want_chunks.unparsable() + 1);
       continue;
     }
-    switch (CheckChunk(c, shape, nullptr)) {
+    ChunkProblem problem = CheckChunk(c, shape, nullptr);
+    if (problem == ChunkProblem::kNone) problem = CopyChunkToBatchRow(c, 0, &scratch);
+    switch (problem) {
       case ChunkProblem::kWrongRun: want_chunks.set_wrong_run(want_chunks.wrong_run() + 1); break;
       case ChunkProblem::kBadShape: want_chunks.set_bad_shape(want_chunks.bad_shape() + 1); break;
       case ChunkProblem::kNonFinite: want_chunks.set_non_finite(want_chunks.non_finite() + 1); break;
       case ChunkProblem::kBadValue: want_chunks.set_bad_value(want_chunks.bad_value() + 1); break;
+      case ChunkProblem::kCorruptPayload: want_chunks.set_corrupt_payload(want_chunks.corrupt_payload() + 1); break;
+      case ChunkProblem::kPayloadSize: want_chunks.set_payload_size(want_chunks.payload_size() + 1); break;
+      case ChunkProblem::kPayloadClaim: want_chunks.set_payload_claim(want_chunks.payload_claim() + 1); break;
       case ChunkProblem::kNone: FAIL() << "a hostile chunk would be trained on";
     }
   }
-  // Each crafted kind lands where it was aimed (3 NaN/Inf, 4 shapes, 2 values, 1 run).
+  // Each crafted kind lands where it was aimed (3 NaN/Inf, 4 shapes, 2 values, 1 run, 3 payloads).
   EXPECT_GE(want_chunks.non_finite(), 3u);
   EXPECT_GE(want_chunks.bad_shape(), 4u);
   EXPECT_GE(want_chunks.bad_value(), 2u);
   EXPECT_GE(want_chunks.wrong_run(), 1u);
   EXPECT_GE(want_chunks.unparsable(), 8u);
+  EXPECT_GE(want_chunks.corrupt_payload(), 1u);
+  EXPECT_GE(want_chunks.payload_size(), 1u);
+  EXPECT_GE(want_chunks.payload_claim(), 1u);
 
   EpisodeSummary good_episode;
   good_episode.set_run_id(run);
@@ -278,6 +304,9 @@ TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
   EXPECT_EQ(m.dropped().bad_shape(), want_chunks.bad_shape());
   EXPECT_EQ(m.dropped().non_finite(), want_chunks.non_finite());
   EXPECT_EQ(m.dropped().bad_value(), want_chunks.bad_value());
+  EXPECT_EQ(m.dropped().corrupt_payload(), want_chunks.corrupt_payload());
+  EXPECT_EQ(m.dropped().payload_size(), want_chunks.payload_size());
+  EXPECT_EQ(m.dropped().payload_claim(), want_chunks.payload_claim());
   EXPECT_EQ(m.rejected().episode_unparsable(), want_side.episode_unparsable());
   EXPECT_EQ(m.rejected().episode_wrong_run(), want_side.episode_wrong_run());
   EXPECT_EQ(m.rejected().episode_bad_value(), want_side.episode_bad_value());

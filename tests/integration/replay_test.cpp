@@ -29,14 +29,17 @@ using namespace std::chrono_literals;
 // Per-process DDS domains, offsets 10.. from train_over_dds_test's base, kept within 0 .. 230.
 uint32_t ReplayDomain(uint32_t offset) { return 20 + static_cast<uint32_t>((getpid() % 200 + offset) % 211); }
 
-std::string TinyConfig(const std::string& run, uint32_t domain, int total_steps, const std::string& extra = "") {
+// Raw chunks by default (transport.obs_codec none): the file rotation and disk-full tests count on
+// their size, and they stand for the files written before compression.
+std::string TinyConfig(const std::string& run, uint32_t domain, int total_steps, const std::string& extra = "",
+                       const std::string& codec = "none") {
   return "run_id: \"" + run + "\"\n"
          "scenario { preset: \"multi-room\" }\n"
          "env { max_steps: 20 }\n"
          "network { conv1_channels: 4 conv2_channels: 4 conv3_channels: 4 encoder_features: 16 "
          "action_features: 8 lstm_hidden: 16 head_hidden: 8 }\n"
          "ppo { n_envs: 2 n_steps: 32 seq_len: 16 minibatch_size: 32 total_steps: " + std::to_string(total_steps) + " }\n"
-         "transport { domain_id: " + std::to_string(domain) + " heartbeat_period_s: 0.2 }\n"
+         "transport { domain_id: " + std::to_string(domain) + " heartbeat_period_s: 0.2 obs_codec: \"" + codec + "\" }\n"
          "storage { rotate_mb: 1 }\n" + extra;
 }
 
@@ -272,6 +275,56 @@ TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
   size_t logged = 0;
   for (size_t at = 0; (at = log.find("rollout recording stopped", at)) != std::string::npos; ++at) ++logged;
   EXPECT_EQ(logged, 1u) << log;
+}
+
+// With zstd chunks (the default codec) the store keeps them compressed, as received, and render
+// decodes them: one frame per stored step.
+TEST(ReplayTest, ZstdChunksAreStoredAsReceivedAndRender) {
+  const testing::TempDir tmp;
+  const fs::path dir(tmp.path());
+  const uint32_t domain = ReplayDomain(14);
+  const std::string run = "it-zstd", D = std::to_string(domain);
+  testing::KillChildrenOnExit children;
+  { std::ofstream(dir / "tiny.pbtxt") << TinyConfig(run, domain, 64, "", "zstd"); }
+  const fs::path runs = dir / "runs";
+  const pid_t learner = children.Add(testing::Spawn(
+      {QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir", runs.string()}, (dir / "learner.log").string()));
+  const pid_t actor =
+      children.Add(testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain=" + D}, (dir / "actor.log").string()));
+  const int status = testing::WaitExit(learner, 120s);
+  testing::Stop(actor);
+  ASSERT_TRUE(ExitedOk(status)) << ReadText(dir / "learner.log");
+  const auto files = ListRolloutFiles({(runs / run / "rollouts").string()});
+  const RolloutStats st = ComputeRolloutStats(files);
+  EXPECT_EQ(st.chunks, 4u);
+  EXPECT_EQ(st.steps, 64u);
+  // The stored chunks are the actor's zstd chunks, far smaller than their 16 x 3 x 84 x 84 planes.
+  RolloutFileReader reader(files.at(0));
+  RolloutRecord record;
+  int chunks = 0;
+  while (reader.Next(&record)) {
+    if (!record.has_chunk()) continue;
+    ++chunks;
+    EXPECT_EQ(record.chunk().obs_codec(), OBS_ZSTD);
+    EXPECT_LT(record.chunk().observations().size(), 16u * 3 * 84 * 84 / 5);
+  }
+  EXPECT_GT(chunks, 0);
+  const StoredEpisode* ep = nullptr;
+  for (const auto& e : st.episode_list)
+    if (e.has_summary && e.stored_steps > 0 && (!ep || e.stored_steps > ep->stored_steps)) ep = &e;
+  ASSERT_NE(ep, nullptr);
+  const std::string id = std::to_string(ep->actor) + "/" + std::to_string(ep->env) + "/" + std::to_string(ep->episode);
+  std::string out;
+  const fs::path mp4 = dir / "episode.mp4";
+  ASSERT_EQ(Shell(std::string(QS_REPLAY_BIN) + " render " + (runs / run / "rollouts").string() + " --episode " + id +
+                      " --out " + mp4.string(),
+                  &out),
+            0)
+      << out;
+  cv::VideoCapture video(mp4.string());
+  int frames = 0;
+  for (cv::Mat frame; video.read(frame);) ++frames;
+  EXPECT_EQ(frames, static_cast<int>(ep->stored_steps)) << out;
 }
 
 TEST(ReplayTest, RecordRolloutsFalseRecordsNothing) {

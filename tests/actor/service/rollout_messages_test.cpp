@@ -26,7 +26,7 @@ TEST(RolloutMessagesTest, ChunksAndSummariesNameTheSameEpisodes) {
   RolloutCollector collector(&envs, &net, 7);
   RolloutBatch batch;
   batch.Allocate(3, 8, 8, 84, 9, net.config().state_size());
-  RolloutMessages messages("run-m", 4, 3);
+  RolloutMessages messages("run-m", 4, 3, ObsEncoding{OBS_ZSTD, 1});
   std::vector<FinishedEpisode> finished;
   std::vector<RolloutChunk> chunks;
   std::vector<EpisodeSummary> summaries;
@@ -89,7 +89,7 @@ TEST(RolloutMessagesTest, AnAblatedRunsChunksCarryOnlyTheImagesItsNetworkReads) 
   batch.Allocate(2, 8, 8, 84, 9, net_cfg.state_size(), net_cfg.inputs.channels());
   std::vector<FinishedEpisode> finished;
   collector.Collect(&batch, &finished);
-  RolloutMessages messages("run-a", 1, 2);
+  RolloutMessages messages("run-a", 1, 2, ObsEncoding{});
   std::vector<RolloutChunk> chunks;
   std::vector<EpisodeSummary> summaries;
   messages.Build(batch, finished, 1, &chunks, &summaries);

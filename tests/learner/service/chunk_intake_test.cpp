@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "common/rollout/rollout_batch.h"
 #include "common/rollout/rollout_chunk.h"
+#include "tests/rollout_payloads.h"
 
 namespace qs {
 namespace {
@@ -18,13 +20,14 @@ constexpr int64_t kSteps = 4, kImage = 8, kV = 9, kH = 3, kA = 6;
 ChunkShape Shape() { return {"run-a", kSteps, kImage, kV, kH, kA}; }
 
 // A valid chunk of run-a from (actor, env), its content marked by `mark`.
-RolloutChunk Chunk(uint32_t actor, uint32_t env, uint64_t index, uint64_t version, uint8_t mark = 1) {
+RolloutChunk Chunk(uint32_t actor, uint32_t env, uint64_t index, uint64_t version, uint8_t mark = 1,
+                   const ObsEncoding& encoding = ObsEncoding{}) {
   RolloutBatch b;
   b.Allocate(1, kSteps, kSteps, kImage, kV, kH);
   std::fill(b.obs.begin(), b.obs.end(), mark);
   for (int64_t t = 0; t < kSteps; ++t) b.actions[t] = static_cast<int32_t>(t % kA);
   RolloutChunk c;
-  ChunkFromBatchRow(b, 0, &c);
+  ChunkFromBatchRow(b, 0, encoding, &c);
   c.set_run_id("run-a");
   c.set_actor_id(actor);
   c.set_env_id(env);
@@ -103,6 +106,64 @@ TEST(ChunkIntakeTest, GapsInAnEnvsChunkIndicesCountAsLost) {
   in.StartNextBatch();
   EXPECT_TRUE(in.Offer(Chunk(0, 0, 5, 1), 1, "a"));
   EXPECT_EQ(in.dropped().lost(), 3u);
+}
+
+// zstd chunks (transport.obs_codec "zstd") decode straight into their row, byte for byte, beside
+// raw ones (what chunks written before compression are).
+TEST(ChunkIntakeTest, ZstdChunksDecodeIntoTheirRowExactly) {
+  ChunkIntake in(Shape(), 2, 1, true);
+  const RolloutChunk z = Chunk(0, 0, 0, 5, 42, ObsEncoding{OBS_ZSTD, 1});
+  EXPECT_EQ(z.obs_codec(), OBS_ZSTD);
+  EXPECT_LT(z.observations().size(), static_cast<size_t>(kSteps * 3 * kImage * kImage));  // it compressed
+  EXPECT_TRUE(in.Offer(z, 5, "a0"));
+  EXPECT_TRUE(in.Offer(Chunk(0, 1, 0, 5, 7), 5, "a0"));
+  const RolloutBatch& b = in.batch();
+  EXPECT_TRUE(std::all_of(b.obs_at(0, 0), b.obs_at(1, 0), [](uint8_t v) { return v == 42; }));
+  EXPECT_TRUE(std::all_of(b.obs_at(1, 0), b.obs.data() + b.obs.size(), [](uint8_t v) { return v == 7; }));
+}
+
+// A hostile payload is refused under its own reason, before anything is decoded past the shape,
+// and takes no row: the next good chunk fills row 0.
+TEST(ChunkIntakeTest, HostilePayloadsAreCountedEachUnderItsReason) {
+  const size_t bytes = kSteps * 3 * kImage * kImage;
+  ChunkIntake in(Shape(), 1, 1, true);
+  auto offer = [&](const std::string& payload) {
+    RolloutChunk c = Chunk(0, 0, 0, 5, 9, ObsEncoding{OBS_ZSTD, 1});
+    *c.mutable_observations() = payload;
+    return in.Offer(c, 5, "hostile");
+  };
+  EXPECT_FALSE(offer("not a zstd frame at all"));
+  std::string truncated = Chunk(0, 0, 0, 5, 9, ObsEncoding{OBS_ZSTD, 1}).observations();
+  truncated.resize(truncated.size() - 3);
+  EXPECT_FALSE(offer(truncated));
+  EXPECT_EQ(in.dropped().corrupt_payload(), 2u);
+  std::vector<uint8_t> fewer(bytes - 1, 9);
+  std::string short_frame;
+  EncodeObservations(fewer.data(), fewer.size(), ObsEncoding{OBS_ZSTD, 1}, &short_frame);
+  EXPECT_FALSE(offer(short_frame));
+  EXPECT_EQ(in.dropped().payload_size(), 1u);
+  std::vector<uint8_t> more(bytes + 1, 9);
+  std::string long_frame;
+  EncodeObservations(more.data(), more.size(), ObsEncoding{OBS_ZSTD, 1}, &long_frame);
+  EXPECT_FALSE(offer(long_frame));
+  EXPECT_FALSE(offer(testing::ZstdFrameClaiming(1 << 17, uint64_t{1} << 40)));  // "4 GB"
+  EXPECT_EQ(in.dropped().payload_claim(), 2u);
+  EXPECT_EQ(in.filled(), 0);
+  EXPECT_TRUE(in.Offer(Chunk(0, 0, 0, 5, 9, ObsEncoding{OBS_ZSTD, 1}), 5, "a0"));
+  EXPECT_EQ(in.dropped().corrupt_payload() + in.dropped().payload_size() + in.dropped().payload_claim(), 5u);
+}
+
+// The decoder never writes past the destination, whatever a frame says: a frame whose header
+// claims fewer bytes than it holds, decoded into a buffer of the claimed size.
+TEST(ObsCodecTest, DecodingStopsAtTheDestinationsEnd) {
+  std::vector<uint8_t> src(1 << 17, 5), dst(1000 + 16, 0xAB);
+  const std::string lying = testing::ZstdFrameClaiming(src.size(), 1000);
+  EXPECT_EQ(CheckPayloadClaim(OBS_ZSTD, lying, 1000), PayloadProblem::kNone);  // the header agrees...
+  EXPECT_NE(DecodeObservations(OBS_ZSTD, lying, dst.data(), 1000), PayloadProblem::kNone);  // ...the data does not
+  EXPECT_TRUE(std::all_of(dst.begin() + 1000, dst.end(), [](uint8_t v) { return v == 0xAB; }));
+  // Raw payloads: exactly the size, or refused.
+  EXPECT_EQ(CheckPayloadClaim(OBS_RAW, std::string(999, 'x'), 1000), PayloadProblem::kSize);
+  EXPECT_EQ(DecodeObservations(OBS_RAW, std::string(1000, 'x'), dst.data(), 1000), PayloadProblem::kNone);
 }
 
 }  // namespace
