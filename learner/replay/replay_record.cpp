@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <utility>
 #include <vector>
 
 #include "common/error.h"
@@ -32,8 +33,9 @@ RecordResult RecordRollouts(const RecordOptions& opt, Participant* participant) 
   }
   result.got_config = true;
   const RunConfig run = configs.back().message;
-  const int rotate_mb = opt.rotate_mb > 0 ? opt.rotate_mb : run.storage().rotate_mb();
-  RolloutStore store({opt.out_dir, static_cast<uint64_t>(rotate_mb) << 20, "recorder", run});
+  RolloutStoreOptions store_options = StoreOptionsFor(run, opt.out_dir, "recorder");
+  if (opt.rotate_mb > 0) store_options.rotate_bytes = static_cast<uint64_t>(opt.rotate_mb) << 20;
+  RolloutStore store(std::move(store_options));
   RunConfig named = run;
   named.set_run_id(opt.run);
   const ChunkShape shape = ChunkShapeOf(named);

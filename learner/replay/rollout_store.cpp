@@ -3,8 +3,10 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
+#include <vector>
 
 #include "common/config/text_config.h"
 #include "common/error.h"
@@ -32,6 +34,16 @@ std::string UtcStamp() {
 }
 
 }  // namespace
+
+RolloutStoreOptions StoreOptionsFor(const RunConfig& run, const std::string& dir, const std::string& writer) {
+  RolloutStoreOptions o;
+  o.dir = dir;
+  o.rotate_bytes = static_cast<uint64_t>(run.storage().rotate_mb()) << 20;
+  o.writer = writer;
+  o.run = run;
+  o.max_bytes = static_cast<uint64_t>(run.storage().max_gb() * 1e9);
+  return o;
+}
 
 RolloutStore::RolloutStore(RolloutStoreOptions options) : opt_(std::move(options)) {
   status_.set_enabled(true);
@@ -107,8 +119,33 @@ void RolloutStore::Finish() {
     file_.reset();
     status_.set_files_finished(status_.files_finished() + 1);
     status_.set_bytes(bytes_done_);
+    Prune();
   } catch (const std::exception& e) {
     Fail(e.what());
+  }
+}
+
+void RolloutStore::Prune() {
+  if (opt_.max_bytes == 0) return;
+  namespace fs = std::filesystem;
+  std::vector<std::string> finished;  // name order is write order (rollout_files.h)
+  uint64_t total = 0;
+  for (const auto& entry : fs::directory_iterator(opt_.dir)) {
+    const std::string name = entry.path().filename().string();
+    if (!entry.is_regular_file() || name.size() < 4 || name.compare(name.size() - 4, 4, kRolloutFileSuffix) != 0) continue;
+    finished.push_back(entry.path().string());
+    total += entry.file_size();
+  }
+  std::sort(finished.begin(), finished.end());
+  // The next file may grow to rotate_bytes (plus its last record): leave room for it.
+  for (size_t i = 0; i < finished.size() && total + opt_.rotate_bytes > opt_.max_bytes; ++i) {
+    const uint64_t size = fs::file_size(finished[i]);
+    fs::remove(finished[i]);
+    total -= size;
+    status_.set_files_removed(status_.files_removed() + 1);
+    status_.set_bytes_removed(status_.bytes_removed() + size);
+    spdlog::info("rollout store over storage.max_gb ({:.3f} GB): removed {} ({:.1f} MB); {} removed so far",
+                 opt_.max_bytes / 1e9, finished[i], size / 1e6, status_.files_removed());
   }
 }
 

@@ -15,6 +15,10 @@
 // <writer>-<UTC time>-<pid>-<sequence>.qsr, unique per process and created exclusively, so a
 // resumed learner or a second recorder never overwrites a file.
 //
+// With max_bytes (storage.max_gb) the store removes the oldest finished files of its folder at
+// each rotation, so that what is left and the next file together stay under the limit; each
+// removal is logged and counted in status().
+//
 // Recording never stops its caller: the first write that fails (disk full, folder missing or
 // unwritable) is logged once, kept in status().error, and recording stops for good (the file
 // being written stays under its .tmp name, since its last record may be torn). Not thread-safe.
@@ -42,7 +46,13 @@ struct RolloutStoreOptions {
   uint64_t rotate_bytes = 256ull << 20;
   std::string writer = "learner";   // first part of every file name
   RunConfig run;                    // the first record of every file
+  // Finished files plus the one being written stay under this (0: no limit): at each rotation
+  // the oldest finished files of dir are removed until the rest and a whole new file fit.
+  uint64_t max_bytes = 0;
 };
+
+// A store for the run's storage section (rotate_mb, max_gb) writing to dir as `writer`.
+RolloutStoreOptions StoreOptionsFor(const RunConfig& run, const std::string& dir, const std::string& writer);
 
 class RolloutStore {
  public:
@@ -66,6 +76,7 @@ class RolloutStore {
   void Add(int kind, const google::protobuf::Message& message);
   void Open();
   void Fail(const std::string& error);
+  void Prune();  // the oldest finished files, while over max_bytes
 
   RolloutStoreOptions opt_;
   RecordingStatus status_;

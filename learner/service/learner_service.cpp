@@ -113,8 +113,7 @@ LearnerService::Loop::Loop(const LearnerOptions& o, Participant* p)
       side_filter(run) {
   // Chunks replayed from a store are stored already, in the run they came from: not again.
   if (cfg.storage().record_rollouts() && !opt.from_replay) {
-    recorder.emplace(RolloutStoreOptions{folder.rollouts(), static_cast<uint64_t>(cfg.storage().rotate_mb()) << 20,
-                                         "learner", cfg});
+    recorder.emplace(StoreOptionsFor(cfg, folder.rollouts(), "learner"));
   }
   run_writer.Write(cfg);
   weights_writer.Write(nn::ToWeightsProto(net, updater.version()));

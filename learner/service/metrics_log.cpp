@@ -34,6 +34,7 @@ std::string MetricsJson(const TrainingMetrics& m) {
   os << ", \"recording\": {\"enabled\": " << (r.enabled() ? "true" : "false") << ", \"active\": "
      << (r.active() ? "true" : "false") << ", \"chunks\": " << r.chunks() << ", \"episodes\": " << r.episodes()
      << ", \"bytes\": " << r.bytes() << ", \"files_finished\": " << r.files_finished()
+     << ", \"files_removed\": " << r.files_removed() << ", \"bytes_removed\": " << r.bytes_removed()
      << ", \"error\": " << JsonQuote(r.error()) << "}}";
   return os.str();
 }

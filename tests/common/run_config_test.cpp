@@ -80,6 +80,11 @@ TEST(ValidateRunConfigTest, EverySectionIsChecked) {
       {"ppo { gamma: 1.5 }", "ppo.gamma"},
       {"transport { max_policy_lag: -1 }", "transport.max_policy_lag"},
       {"storage { rotate_mb: 0 }", "storage.rotate_mb"},
+      {"storage { rotate_mb: 256 max_gb: 0.4 }", "storage.max_gb"},  // under two files of 256 MiB
+      {"transport { obs_codec: \"lz4\" }", "transport.obs_codec"},
+      {"transport { zstd_level: 22 }", "transport.zstd_level"},
+      {"network { use_depth: false use_local_map: false use_global_map: false use_action_vector: false }",
+       "network.use_depth"},
   };
   for (const auto& [text, field] : bad) {
     RunConfig cfg;

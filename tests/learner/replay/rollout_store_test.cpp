@@ -109,6 +109,40 @@ TEST(RolloutStoreTest, RotatesBySizeAndFinishesEachFileByRename) {
   EXPECT_EQ(FilesEndingWith(dir, ".qsr").size(), 5u);
 }
 
+// storage.max_gb: at every rotation the oldest finished files go, so the folder never holds more
+// than the limit; what is left is the newest chunks, and the removals are counted.
+TEST(RolloutStoreTest, AByteLimitRemovesTheOldestFinishedFiles) {
+  const TempDir tmp_dir;
+  const std::string dir = (std::filesystem::path(tmp_dir.path()) / "rollouts").string();
+  RolloutStoreOptions o{dir, 100 * 1024, "learner", TestRun()};
+  o.max_bytes = 350 * 1024;
+  RolloutStore store(o);
+  auto folder_bytes = [&] {
+    uint64_t n = 0;
+    for (const auto& e : fs::directory_iterator(dir)) n += e.file_size();
+    return n;
+  };
+  uint64_t most = 0;
+  for (uint64_t i = 0; i < 30; ++i) {
+    store.AddChunk(FakeChunk(1, 0, i, 3, 40 * 1024));
+    most = std::max(most, folder_bytes());
+  }
+  store.Finish();
+  EXPECT_LE(most, o.max_bytes) << "the folder went over the limit";
+  EXPECT_LE(folder_bytes(), o.max_bytes);
+  const RecordingStatus& s = store.status();
+  EXPECT_GT(s.files_removed(), 0u);
+  EXPECT_EQ(s.bytes_removed() + folder_bytes(), s.bytes());  // removed + kept = written
+  // The chunks left are the newest ones, contiguous up to the last.
+  std::vector<uint64_t> left;
+  for (const RolloutRecord& r : ReadAll(ListRolloutFiles({dir})))
+    if (r.has_chunk()) left.push_back(r.chunk().chunk_index());
+  ASSERT_FALSE(left.empty());
+  EXPECT_EQ(left.back(), 29u);
+  for (size_t i = 1; i < left.size(); ++i) EXPECT_EQ(left[i], left[i - 1] + 1);
+  EXPECT_GT(left.front(), 0u);
+}
+
 TEST(RolloutStoreTest, ARecordHoldsTheChunkAsItsOwnSerialisation) {
   const TempDir tmp_dir;
   const std::filesystem::path tmp(tmp_dir.path());
