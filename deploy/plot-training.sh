@@ -12,7 +12,8 @@ log="$run/metrics.jsonl"
 command -v gnuplot >/dev/null || { echo "plot-training.sh: gnuplot is not installed (deploy/setup.sh installs it)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-field() { sed -n "s/.*\"$1\": \([-0-9.e+]*\).*/\1/p"; }
+# The first "key": number of a line (later sections, e.g. "recording", reuse some keys).
+field() { grep -o "\"$1\": [-0-9.e+]*" | head -n 1 | sed 's/.*: //'; }
 # One row per update that saw episodes: env_steps return success final_entropy.
 while IFS= read -r line; do
   eps=$(field episodes <<<"$line")
