@@ -123,7 +123,8 @@ void SearchEnv::BuildObservation(int prev_action, bool prev_valid) {
   const int s = obs_.size, pool = env_.camera().pool(), w = camera_.width();
   const float dmax = env_.camera().depth_max();
   const float scale = 255.0f / (dmax * pool * pool);
-  for (int y = 0; y < (inputs_.depth() ? s : 0); ++y) {
+  const int depth_rows = inputs_.depth() ? s : 0;  // an ablated depth image is not pooled
+  for (int y = 0; y < depth_rows; ++y) {
     for (int x = 0; x < s; ++x) {
       float sum = 0.0f;
       for (int dy = 0; dy < pool; ++dy) {

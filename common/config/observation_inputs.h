@@ -20,10 +20,6 @@ struct ObservationInputs {
   // Images read: the planes of a packed observation [channels, S, S], in image order.
   int channels() const { return image[0] + image[1] + image[2]; }
   bool full() const { return channels() == kImages && action_vector; }
-  bool operator==(const ObservationInputs& o) const {
-    return image[0] == o.image[0] && image[1] == o.image[1] && image[2] == o.image[2] &&
-           action_vector == o.action_vector;
-  }
 };
 
 // The names of the images, as in layouts and pictures: "depth", "local", "global".
