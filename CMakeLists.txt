@@ -38,6 +38,7 @@ find_package(spdlog REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(zstd REQUIRED)  # compressed observations in chunks (common/rollout/obs_codec.h)
 find_package(ONNX REQUIRED)  # qs-export writes ONNX with Debian's libonnx-dev (deploy/export)
+find_package(dnnl REQUIRED)  # bf16 products on AVX512_BF16 with Debian's libdnnl-dev (common/nn/bf16_gemm.h)
 find_package(OpenSSL REQUIRED)  # checks of DDS Security keystores (common/transport/keystore.h)
 
 # The Python module (python/, docs/python.md): on when Debian's pybind11-dev and python3-dev are

@@ -1,5 +1,5 @@
 # qs-bench: benchmarks for both roles (deploy/bench), JSON lines.
-add_executable(qs-bench bench/main.cpp bench/env_bench.cpp bench/nn_bench.cpp bench/transport_bench.cpp bench/train_bench.cpp
+add_executable(qs-bench bench/main.cpp bench/env_bench.cpp bench/nn_bench.cpp bench/peak_loop.cpp bench/transport_bench.cpp bench/train_bench.cpp
                         bench/codec_bench.cpp bench/run_chunks.cpp bench/onnx_bench.cpp)
 target_include_directories(qs-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs-bench PRIVATE qs_actor_service qs_learner qs_export)  # qs_export: qs-bench onnx

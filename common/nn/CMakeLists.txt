@@ -3,6 +3,8 @@
 target_sources(qs_common PRIVATE
   tensor.cpp
   gemm.cpp
+  precision.cpp
+  bf16_gemm.cpp
   param_layout.cpp
   init.cpp
   linear.cpp

@@ -65,8 +65,10 @@ int ForChunks(int64_t chunks, double work, Body&& body) {
     return 1;
   }
   const int threads = static_cast<int>(std::min<int64_t>(omp_get_max_threads(), chunks));
+  const GemmMode mode = CurrentGemmMode();  // thread-local: each thread of the region takes the caller's
 #pragma omp parallel num_threads(threads)
   {
+    const ScopedGemmMode same_mode(mode);
     const int tid = omp_get_thread_num();
 #pragma omp for schedule(static)
     for (int64_t c = 0; c < chunks; ++c) body(c, tid);
@@ -103,7 +105,9 @@ void Conv2dBackward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_s
   const auto W = Mat(w, OC, P);                      // [OC, P]
   const int max_threads = static_cast<int>(std::max<int64_t>(1, std::min<int64_t>(omp_get_max_threads(), chunks)));
   // Per-thread partial sums: dw [OC, P] then db [OC], for each thread.
-  std::vector<T> partial(static_cast<size_t>(max_threads * (OC * P + OC)), T(0));
+  // Aligned: the bias sums below are vectorised from the destination's alignment, which would
+  // otherwise decide their order and make two identical calls differ in the last bit.
+  AlignedVector<T> partial(static_cast<size_t>(max_threads * (OC * P + OC)), T(0));
   const double work = static_cast<double>(n) * pix * P * OC * (din ? 2 : 1);
   const int used = ForChunks(chunks, work, [&](int64_t c, int tid) {
     thread_local AlignedVector<T> col_buf, dcol_buf;

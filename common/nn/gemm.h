@@ -9,6 +9,8 @@
 // at the end, and everything else runs on the calling thread. The first use turns Eigen's internal
 // threading off for the process (Eigen::setNbThreads(1)); common/nn does all threading itself.
 // Inside an existing parallel region (a conv chunk, say) products always run single-threaded.
+// In a bf16 GemmMode (common/nn/bf16_gemm.h) the float products go to GemmBf16 instead, which
+// splits the same way; a and b are then maps or transposed maps, c a map.
 #pragma once
 
 #include <omp.h>
@@ -16,6 +18,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
+#include <type_traits>
+
+#include "common/nn/bf16_gemm.h"
 
 namespace qs::nn {
 
@@ -25,11 +30,43 @@ inline constexpr double kParallelWork = 4.0e6;
 // Turns Eigen's internal GEMM threading off, once per process.
 void UseExplicitThreading();
 
+namespace gemm_detail {
+
+template <typename M, int Options, typename S>
+MatRef RefOf(const Eigen::Map<M, Options, S>& m) {
+  return {m.data(), m.rows(), m.cols(), m.rowStride(), m.colStride()};
+}
+template <typename X>
+MatRef RefOf(const Eigen::Transpose<X>& t) {
+  const MatRef r = RefOf(t.nestedExpression());
+  return {r.data, r.cols, r.rows, r.col_stride, r.row_stride};
+}
+template <typename M, int Options, typename S>
+OutRef OutOf(Eigen::Map<M, Options, S>& m) {
+  static_assert(std::decay_t<M>::IsRowMajor, "bf16 GEMM outputs are row-major maps");
+  return {m.data(), m.rows(), m.cols(), m.outerStride()};
+}
+
+// True when the product was done in bf16 (a float product in a bf16 GemmMode).
+template <typename C, typename A, typename B>
+bool TryBf16(C& c, const A& a, const B& b, bool accumulate, bool serial) {
+  if constexpr (std::is_same_v<typename std::decay_t<C>::Scalar, float>) {
+    if (CurrentGemmMode().bf16) {
+      GemmBf16(OutOf(c), RefOf(a), RefOf(b), accumulate, serial);
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace gemm_detail
+
 // On the calling thread whatever the size: for products inside a sequential loop (the LSTM's
 // per-step recurrence), where a thread hand-off per step would cost more than it saves on a
 // loaded machine.
 template <typename C, typename A, typename B>
 void GemmSerial(C&& c, const A& a, const B& b, bool accumulate) {
+  if (gemm_detail::TryBf16(c, a, b, accumulate, true)) return;
   UseExplicitThreading();
   if (accumulate) c.noalias() += a * b;
   else c.noalias() = a * b;
@@ -39,6 +76,7 @@ void GemmSerial(C&& c, const A& a, const B& b, bool accumulate) {
 // c a writable map or block.
 template <typename C, typename A, typename B>
 void Gemm(C&& c, const A& a, const B& b, bool accumulate) {
+  if (gemm_detail::TryBf16(c, a, b, accumulate, false)) return;
   UseExplicitThreading();
   const int64_t m = c.rows(), n = c.cols(), k = a.cols();
   const double work = static_cast<double>(m) * n * k;

@@ -64,8 +64,8 @@ void LstmBackward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, 
   const int64_t H = s.hidden, G = 4 * H, N = steps * batch;
   const auto Whh = Mat(w_hh, G, H);                                  // [4H, H]
   // Gradients flowing from step t+1 into the state after step t.
-  std::vector<T> dh_next(batch * H, T(0)), dc_next(batch * H, T(0));  // [B, H] each
-  std::vector<T> dhp(batch * H);                                      // [B, H]
+  AlignedVector<T> dh_next(batch * H, T(0)), dc_next(batch * H, T(0));  // [B, H] each
+  AlignedVector<T> dhp(batch * H);                                    // [B, H]
   for (int64_t t = steps - 1; t >= 0; --t) {
     const T* g = k.gates + t * batch * G;
     const T* cp = k.cp + t * batch * H;

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "common/config/observation_inputs.h"
+#include "common/nn/precision.h"
 #include "proto/config.pb.h"
 
 namespace qs::nn {
@@ -24,6 +25,7 @@ struct PolicyNetConfig {
   int64_t n_actions = 6;          // A
   uint64_t init_seed = 1;
   ObservationInputs inputs;       // which observation parts have a branch (all, but in ablations)
+  Precision precision = Precision::kFp32;  // of the matrix products (common/nn/precision.h)
 
   static constexpr int kImages = ObservationInputs::kImages;  // depth, local map, global map
   // LSTM input: the encodings of the images read and the action embedding if it is read (832 for

@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "common/nn/categorical.h"
 #include "common/nn/concat.h"
@@ -163,6 +164,7 @@ PolicyNetT<T>::PolicyNetT(const PolicyNetConfig& cfg)
   params_.assign(static_cast<size_t>(layout_.size()), T(0));
   grads_.assign(static_cast<size_t>(layout_.size()), T(0));
   Initialize(cfg.init_seed);
+  if constexpr (std::is_same_v<T, float>) precision_ = RunnablePrecision(cfg.precision);
 }
 
 template <typename T>
@@ -175,6 +177,7 @@ void PolicyNetT<T>::ZeroGrad() {
 
 template <typename T>
 void PolicyNetT<T>::Initialize(uint64_t seed) {
+  params_changed_ = true;
   const auto& tensors = layout_.tensors();
   for (size_t i = 0; i < tensors.size(); ++i) {
     const ParamTensor& t = tensors[i];
@@ -233,8 +236,12 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
   // A few samples (Act for one or two envs) are too little work to split inside a layer; run the
   // encoders side by side instead, each on one thread. Larger batches split every layer.
   if (N < kSmallBatch && n_used > 1 && !omp_in_parallel() && omp_get_max_threads() > 1) {
+    const GemmMode mode = CurrentGemmMode();  // thread-local: each thread of the region takes the caller's
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(omp_get_max_threads(), n_used))
-    for (int j = 0; j < n_used; ++j) encode(used[j]);
+    for (int j = 0; j < n_used; ++j) {
+      const ScopedGemmMode same_mode(mode);
+      encode(used[j]);
+    }
   } else {
     for (int k : used) encode(k);
   }
@@ -340,7 +347,23 @@ void PolicyNetT<T>::HeadBackward(const HeadOffsets& o, int64_t out, int64_t n, c
 }
 
 template <typename T>
+GemmMode PolicyNetT<T>::PrepareGemmMode() {
+  if (precision_ != Precision::kBf16) return {};
+  if constexpr (std::is_same_v<T, float>) {
+    if (params_changed_) {
+      const int64_t n = layout_.size();
+      RoundToBf16(params_.data(), n, Reserve(params_bf16_, n));
+      bf16_params_ = {params_.data(), params_bf16_.data(), n};
+      params_changed_ = false;
+    }
+    return {true, &bf16_params_};
+  }
+  return {};
+}
+
+template <typename T>
 void PolicyNetT<T>::Act(const ActInput& in, const ActOutput& out, ActMode mode, Rng* rng) {
+  const ScopedGemmMode gemm_mode(PrepareGemmMode());
   Workspace& ws = *act_ws_;
   const int64_t K = in.k, S = cfg_.state_size(), A = cfg_.n_actions;
   Forward(in.obs, in.episode_start, in.h, in.c, 1, K, ws);
@@ -363,6 +386,7 @@ void PolicyNetT<T>::Act(const ActInput& in, const ActOutput& out, ActMode mode, 
 
 template <typename T>
 void PolicyNetT<T>::Evaluate(const SequenceInput& in) {
+  const ScopedGemmMode gemm_mode(PrepareGemmMode());
   last_ = in;
   Forward(in.obs, in.episode_start, in.h0, in.c0, in.steps, in.batch, *train_ws_);
 }
@@ -388,6 +412,7 @@ const T* PolicyNetT<T>::final_c() const {
 
 template <typename T>
 void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
+  const ScopedGemmMode gemm_mode(PrepareGemmMode());
   Workspace& ws = *train_ws_;
   const SequenceInput& in = last_;
   const PolicyNetConfig& cfg = cfg_;

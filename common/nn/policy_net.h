@@ -27,6 +27,10 @@
 // zeroed, so replaying a rollout's sequences from their stored initial state reproduces the
 // actor's logits exactly (up to float summation order).
 //
+// Precision (config().precision, common/nn/precision.h): in bf16 the matrix products of Act,
+// Evaluate and Backward take bf16 operands, the parameters' from a bf16 copy that is rounded again
+// only after params() was written through; everything else is fp32. A double network is fp32.
+//
 // T is float for use; double exists for the finite-difference gradient checks.
 // Not thread-safe: one PolicyNetT per thread. Act and Evaluate/Backward use separate workspaces,
 // so an Act call between Evaluate and Backward does not disturb the backward.
@@ -36,6 +40,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/nn/bf16_gemm.h"
 #include "common/nn/network_config.h"
 #include "common/nn/param_layout.h"
 #include "common/random.h"
@@ -70,7 +75,12 @@ class PolicyNetT {
   const PolicyNetConfig& config() const { return cfg_; }
   const ParamLayout& layout() const { return layout_; }
   int64_t num_params() const { return layout_.size(); }
-  T* params() { return params_.data(); }              // [num_params]
+  // [num_params]. Writing goes through the non-const params(), taken each time anew (it marks
+  // the bf16 copy stale); a pointer kept across Act/Evaluate calls must not be written through.
+  T* params() {
+    params_changed_ = true;
+    return params_.data();
+  }
   const T* params() const { return params_.data(); }
   T* grads() { return grads_.data(); }                // [num_params]
   const T* grads() const { return grads_.data(); }
@@ -121,6 +131,10 @@ class PolicyNetT {
   // Bytes held by the workspaces (activations and their gradients), for the memory benchmark.
   int64_t workspace_bytes() const;
 
+  // The precision the products run in: config().precision where this CPU runs it (fp32 for a
+  // double network and where RunnablePrecision falls back).
+  Precision precision() const { return precision_; }
+
  private:
   struct Offsets;
   struct HeadOffsets;
@@ -132,11 +146,18 @@ class PolicyNetT {
                    T* y) const;
   void HeadBackward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, const T* first,
                     const T* hidden, const T* dy, Workspace& ws, T* dx);
+  // The GemmMode of a call: bf16 with the parameters' copy (rounded again if params() was
+  // written), or fp32.
+  GemmMode PrepareGemmMode();
 
   PolicyNetConfig cfg_;
   ParamLayout layout_;
   std::unique_ptr<Offsets> off_;
   AlignedVector<T> params_, grads_;  // aligned: see AlignedVector in common/nn/tensor.h
+  Precision precision_ = Precision::kFp32;
+  AlignedVector<uint16_t> params_bf16_;  // bf16 precision: params_ rounded
+  Bf16Params bf16_params_;
+  bool params_changed_ = true;  // since params_bf16_ was rounded
   std::unique_ptr<Workspace> act_ws_, train_ws_;
   SequenceInput last_;  // the input of the last Evaluate
 };

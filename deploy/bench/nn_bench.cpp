@@ -1,8 +1,12 @@
-// qs-bench nn: the thesis policy network and a PPO update, beside PyTorch in the same run.
+// qs-bench nn: the thesis policy network and a PPO update, in fp32 and bf16 (network.precision)
+// beside PyTorch in the same run.
 //
-//   qs-bench nn [--reps N] [--act-calls N] [--no-torch] [--no-memory]
-//               [--python PATH] [--torch-script PATH]
+//   qs-bench nn [--reps N] [--act-calls N] [--precision fp32|bf16|both] [--no-torch] [--no-memory]
+//               [--no-peak] [--python PATH] [--torch-script PATH]
 //
+// --precision both (the default where the CPU has AVX512_BF16, else fp32) measures each figure
+// for an fp32 and a bf16 network in alternating repetitions; the bf16 line ("..._bf16") has the
+// fp32 figure as its baseline and the ratio, and "torch_ratio" against PyTorch.
 // train_samples_per_s:   Evaluate + PPO loss + Backward + grad-norm clip + Adam on one minibatch
 //                        of 16 sequences x 64 steps (1024 samples), median of --reps.
 // act_steps_per_s_b1/16: PolicyNet::Act (features, LSTM step, heads, sampling) for 1 and 16 envs,
@@ -14,7 +18,14 @@
 // update_peak_rss:       peak resident memory of the process through one PpoUpdater::Update over
 //                        an 8,192-step batch (16 envs x 512 steps, 2 epochs of 1024-sample
 //                        minibatches), measured first, so that nothing else has raised the peak;
-//                        with update_seconds and update_samples_per_s of that update.
+//                        with update_seconds and update_samples_per_s of that update. Each
+//                        precision's update runs in a child process of its own (fork), so that
+//                        each peak is its own.
+// peak_fp32_macs_per_s, peak_bf16_macs_per_s: register-only vfmadd231ps / vdpbf16ps loops on one
+//                        core (deploy/bench/peak_loop.h), multiply-adds per second.
+// gemm_macs_per_s_fp32, gemm_macs_per_s_bf16: one core's product of the encoder FC's shape in the
+//                        update ([1024, 3136] x [3136, 256]), Eigen and oneDNN bf16, with the
+//                        peak of its precision as the baseline: the ratio is the fraction of peak.
 #include <omp.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -28,9 +39,12 @@
 #include <vector>
 
 #include "common/config/text_config.h"
+#include "common/nn/gemm.h"
+#include "common/nn/precision.h"
 #include "common/nn/policy_net.h"
 #include "common/random.h"
 #include "deploy/bench/benches.h"
+#include "deploy/bench/peak_loop.h"
 #include "deploy/bench/random_batch.h"
 #include "deploy/bench/report.h"
 #include "learner/optim/adam.h"
@@ -104,12 +118,54 @@ class TorchServer {
   bool ok_ = false;
 };
 
+struct UpdateMemory {
+  double peak_rss_mb = 0, rss_before_mb = 0, seconds = 0, samples_per_s = 0;
+};
+
+// One PpoUpdater::Update over the Table 4.1 batch in a child process: its peak resident memory.
+UpdateMemory MeasureUpdateMemory(nn::Precision precision) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    UpdateMemory m;
+    m.rss_before_mb = PeakRssMb();
+    nn::PolicyNetConfig cfg;
+    cfg.precision = precision;
+    nn::PolicyNet net(cfg);
+    PpoConfig pc;  // Table 4.1: 16 envs x 512 steps, 1024-sample minibatches, 2 epochs
+    PpoUpdater updater(pc, &net);
+    RolloutBatch batch;
+    batch.Allocate(pc.n_envs(), pc.n_steps(), pc.seq_len(), cfg.image_size, cfg.action_vector_size,
+                   cfg.state_size());
+    Rng rng(1);
+    FillRandomBatch(&batch, rng);
+    const UpdateStats s = updater.Update(batch);
+    m.peak_rss_mb = s.skipped ? -1 : PeakRssMb();
+    m.seconds = s.seconds;
+    m.samples_per_s = s.samples_per_s;
+    const bool ok = write(fds[1], &m, sizeof m) == static_cast<ssize_t>(sizeof m);
+    _exit(ok && !s.skipped ? 0 : 1);
+  }
+  close(fds[1]);
+  UpdateMemory m;
+  const bool got = pid > 0 && read(fds[0], &m, sizeof m) == static_cast<ssize_t>(sizeof m);
+  close(fds[0]);
+  int status = 0;
+  if (pid > 0) waitpid(pid, &status, 0);
+  if (!got || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(std::string("benchmark update (") + nn::PrecisionName(precision) + ") failed");
+  return m;
+}
+
 }  // namespace
 
 int RunNnBench(const std::vector<std::string>& args) {
   int reps = 5, act_calls = 20;
-  bool torch = true, memory = true;
+  bool torch = true, memory = true, peak = true;
   std::string python = "/usr/bin/python3", script = "tests/reference/bench_torch.py";
+  std::string precision = nn::CpuHasBf16() ? "both" : "fp32";
   for (size_t i = 0; i < args.size(); ++i) {
     auto value = [&](const char* flag) -> std::string {
       if (i + 1 >= args.size()) throw ConfigError(std::string(flag) + ": missing value");
@@ -117,71 +173,123 @@ int RunNnBench(const std::vector<std::string>& args) {
     };
     if (args[i] == "--reps") reps = std::stoi(value("--reps"));
     else if (args[i] == "--act-calls") act_calls = std::stoi(value("--act-calls"));
+    else if (args[i] == "--precision") precision = value("--precision");
     else if (args[i] == "--no-torch") torch = false;
     else if (args[i] == "--no-memory") memory = false;
+    else if (args[i] == "--no-peak") peak = false;
     else if (args[i] == "--python") python = value("--python");
     else if (args[i] == "--torch-script") script = value("--torch-script");
     else if (args[i] == "--help") {
-      std::printf("qs-bench nn [--reps N] [--act-calls N] [--no-torch] [--no-memory] [--python PATH] "
-                  "[--torch-script PATH]\n");
+      std::printf("qs-bench nn [--reps N] [--act-calls N] [--precision fp32|bf16|both] [--no-torch] [--no-memory] "
+                  "[--no-peak] [--python PATH] [--torch-script PATH]\n");
       return 0;
     } else throw ConfigError("unknown flag " + args[i]);
   }
   RequireRange("--reps", reps, 1, 1000);
   RequireRange("--act-calls", act_calls, 1, 100000);
+  std::vector<nn::Precision> precisions;
+  if (precision == "both") precisions = {nn::Precision::kFp32, nn::Precision::kBf16};
+  else precisions = {nn::ParsePrecision("--precision", precision)};
+  for (nn::Precision p : precisions)
+    if (nn::RunnablePrecision(p) != p) throw ConfigError("--precision " + precision + ": this CPU has no AVX512_BF16");
+  const bool both = precisions.size() == 2;
+  // fp32 figures keep their names; bf16 ones get "_bf16" (with fp32 as the baseline when both run).
+  auto name = [&](const std::string& metric, nn::Precision p) {
+    return p == nn::Precision::kBf16 ? metric + "_bf16" : metric;
+  };
   const int threads = omp_get_max_threads();
   const std::string extra = "\"threads\": " + std::to_string(threads);
-  const nn::PolicyNetConfig cfg;  // the thesis network
-  const int64_t S = cfg.image_size, V = cfg.action_vector_size, H = cfg.lstm_hidden, A = cfg.n_actions;
+  const nn::PolicyNetConfig thesis;  // the thesis network
+  const int64_t S = thesis.image_size, V = thesis.action_vector_size, H = thesis.lstm_hidden, A = thesis.n_actions;
   Rng rng(1);
 
   if (memory) {
-    const double before = PeakRssMb();
-    nn::PolicyNet net(cfg);
-    PpoConfig pc;  // Table 4.1: 16 envs x 512 steps, 1024-sample minibatches, 2 epochs
-    PpoUpdater updater(pc, &net);
-    RolloutBatch batch;
-    batch.Allocate(pc.n_envs(), pc.n_steps(), pc.seq_len(), S, V, H);
-    FillRandomBatch(&batch, rng);
-    const UpdateStats s = updater.Update(batch);
-    if (s.skipped) throw std::runtime_error("benchmark update skipped: " + s.skip_reason);
-    Print({"nn", "update_peak_rss", "MB", PeakRssMb(), "", 0, 0,
-           extra + ", \"batch_steps\": " + std::to_string(batch.samples()) + ", \"rss_before_mb\": " +
-               std::to_string(before)});
-    Print({"nn", "update_seconds", "s", s.seconds, "", 0, 1, extra});
-    Print({"nn", "update_samples_per_s", "samples/s", s.samples_per_s, "", 0, 1, extra});
+    std::vector<UpdateMemory> m;
+    for (nn::Precision p : precisions) m.push_back(MeasureUpdateMemory(p));
+    for (size_t i = 0; i < precisions.size(); ++i) {
+      const bool vs_fp32 = both && i == 1;
+      const std::string e = extra + ", \"rss_before_mb\": " + std::to_string(m[i].rss_before_mb);
+      Print({"nn", name("update_peak_rss", precisions[i]), "MB", m[i].peak_rss_mb, vs_fp32 ? "update_peak_rss" : "",
+             vs_fp32 ? m[i].peak_rss_mb / m[0].peak_rss_mb : 0, 0, e + ", \"batch_steps\": 8192"});
+      Print({"nn", name("update_seconds", precisions[i]), "s", m[i].seconds, vs_fp32 ? "update_seconds" : "",
+             vs_fp32 ? m[i].seconds / m[0].seconds : 0, 1, extra});
+      Print({"nn", name("update_samples_per_s", precisions[i]), "samples/s", m[i].samples_per_s,
+             vs_fp32 ? "update_samples_per_s" : "", vs_fp32 ? m[i].samples_per_s / m[0].samples_per_s : 0, 1, extra});
+    }
+  }
+
+  if (peak) {
+    // One core: the register-only ceilings, then one GEMM of the update's encoder FC shape.
+    omp_set_num_threads(1);
+    const double fma = Fp32FmaPeak(0.5), dot = Bf16DotPeak(0.5);
+    Print({"nn", "peak_fp32_macs_per_s", "MAC/s", fma, "", 0, 1, "\"threads\": 1"});
+    if (dot > 0) Print({"nn", "peak_bf16_macs_per_s", "MAC/s", dot, "peak_fp32_macs_per_s", dot / fma, 1, "\"threads\": 1"});
+    const int64_t m = 1024, k = 3136, n = 256;
+    std::vector<float> a(m * k), b(n * k), c(m * n);
+    for (auto& v : a) v = static_cast<float>(rng.Uniform(-1, 1));
+    for (auto& v : b) v = static_cast<float>(rng.Uniform(-1, 1));
+    for (nn::Precision p : precisions) {
+      const nn::ScopedGemmMode mode({p == nn::Precision::kBf16, nullptr});
+      auto gemm = [&] { nn::GemmSerial(nn::Mat(c.data(), m, n), nn::Mat(a.data(), m, k), nn::Mat(b.data(), n, k).transpose(), false); };
+      gemm();
+      std::vector<double> rates;
+      for (int r = 0; r < reps; ++r) {
+        const double t0 = NowSeconds();
+        gemm();
+        rates.push_back(static_cast<double>(m) * n * k / (NowSeconds() - t0));
+      }
+      const bool bf16 = p == nn::Precision::kBf16;
+      Print({"nn", name("gemm_macs_per_s", p) + (bf16 ? "" : "_fp32"), "MAC/s", Median(rates),
+             bf16 ? "peak_bf16_macs_per_s" : "peak_fp32_macs_per_s", Median(rates) / (bf16 ? dot : fma), reps,
+             "\"threads\": 1, \"shape\": \"[1024, 3136] x [3136, 256]\""});
+    }
+    omp_set_num_threads(threads);
   }
 
   std::unique_ptr<TorchServer> torch_server;
   if (torch) torch_server = std::make_unique<TorchServer>(python, script, threads, act_calls);
-  // Alternates ours and PyTorch's repetitions (ours first on even reps, second on odd ones) and
-  // prints the median rate of each: rate = work / seconds.
-  auto measure = [&](const std::string& metric, const std::string& unit, double work, const std::function<void()>& ours,
-                     const std::string& torch_cmd) {
-    std::vector<double> mine, theirs;
+  // Alternates the contenders' repetitions (ours per precision, then PyTorch; the order rotates
+  // each repetition) and prints each precision's median rate = work / seconds.
+  auto measure = [&](const std::string& metric, const std::string& unit, double work,
+                     const std::vector<std::function<void()>>& ours, const std::string& torch_cmd) {
+    std::vector<std::vector<double>> mine(ours.size());
+    std::vector<double> theirs;
+    const int contenders = static_cast<int>(ours.size()) + 1;
     for (int r = 0; r < reps; ++r) {
-      for (int side = 0; side < 2; ++side) {
-        if ((side == 0) == (r % 2 == 0)) {
+      for (int j = 0; j < contenders; ++j) {
+        const int who = (j + r) % contenders;
+        if (who < static_cast<int>(ours.size())) {
           const double t0 = NowSeconds();
-          ours();
-          mine.push_back(work / (NowSeconds() - t0));
+          ours[who]();
+          mine[who].push_back(work / (NowSeconds() - t0));
         } else if (torch_server && torch_server->ok()) {
           const double t = torch_server->Time(torch_cmd);
           if (t > 0) theirs.push_back(work / t);
         }
       }
     }
-    Line l{"nn", metric, unit, Median(mine), "", 0, reps, extra};
-    if (!theirs.empty()) {
-      const double base = Median(theirs);
-      l.baseline = "torch_" + metric;
-      l.ratio = l.value / base;
-      l.extra += ", \"baseline_value\": " + std::to_string(base);
+    const double torch_rate = theirs.empty() ? 0 : Median(theirs);
+    for (size_t i = 0; i < ours.size(); ++i) {
+      Line l{"nn", name(metric, precisions[i]), unit, Median(mine[i]), "", 0, reps, extra};
+      if (both && i == 1) {
+        l.baseline = metric;
+        l.ratio = l.value / Median(mine[0]);
+        if (torch_rate > 0) l.extra += ", \"torch_ratio\": " + std::to_string(l.value / torch_rate);
+      } else if (torch_rate > 0) {
+        l.baseline = "torch_" + metric;
+        l.ratio = l.value / torch_rate;
+      }
+      if (torch_rate > 0) l.extra += ", \"torch_value\": " + std::to_string(torch_rate);
+      Print(l);
     }
-    Print(l);
   };
 
-  nn::PolicyNet net(cfg);
+  std::vector<std::unique_ptr<nn::PolicyNet>> nets;
+  for (nn::Precision p : precisions) {
+    nn::PolicyNetConfig cfg = thesis;
+    cfg.precision = p;
+    nets.push_back(std::make_unique<nn::PolicyNet>(cfg));
+  }
   {  // Training minibatch: 16 sequences x 64 steps, time-major, one episode boundary.
     const int64_t T = 64, B = 16, N = T * B;
     std::vector<uint8_t> obs(N * 3 * S * S), starts(N, 0);
@@ -194,18 +302,24 @@ int RunNnBench(const std::vector<std::string>& args) {
     std::vector<int32_t> actions(N);
     for (auto& v : actions) v = static_cast<int32_t>(rng.Below(A));
     std::vector<float> dlogits(N * A), dvalues(N);
-    Adam adam(net.num_params(), AdamConfig{});
-    auto step = [&] {
-      net.Evaluate({nn::PackedObs(obs.data(), av.data(), S), starts.data(), h0.data(), c0.data(), T, B});
-      PpoLoss<float>(PpoLossConfig{}, N, A, net.logits(), net.values(), actions.data(), old_logp.data(), adv.data(),
-                     ret.data(), dlogits.data(), dvalues.data());
-      net.ZeroGrad();
-      net.Backward(dlogits.data(), dvalues.data());
-      ClipGradNorm(net.grads(), net.num_params(), 0.5);
-      adam.Step(net.params(), net.grads(), 2.5e-4f);
-    };
-    step();  // warm-up: workspaces
-    measure("train_samples_per_s", "samples/s", static_cast<double>(N), step, "train");
+    std::vector<std::unique_ptr<Adam>> adams;
+    std::vector<std::function<void()>> steps;
+    for (auto& net_ptr : nets) {
+      nn::PolicyNet& net = *net_ptr;
+      adams.push_back(std::make_unique<Adam>(net.num_params(), AdamConfig{}));
+      Adam& adam = *adams.back();
+      steps.push_back([&, &net = net, &adam = adam] {
+        net.Evaluate({nn::PackedObs(obs.data(), av.data(), S), starts.data(), h0.data(), c0.data(), T, B});
+        PpoLoss<float>(PpoLossConfig{}, N, A, net.logits(), net.values(), actions.data(), old_logp.data(), adv.data(),
+                       ret.data(), dlogits.data(), dvalues.data());
+        net.ZeroGrad();
+        net.Backward(dlogits.data(), dvalues.data());
+        ClipGradNorm(net.grads(), net.num_params(), 0.5);
+        adam.Step(net.params(), net.grads(), 2.5e-4f);
+      });
+      steps.back()();  // warm-up: workspaces, oneDNN primitives
+    }
+    measure("train_samples_per_s", "samples/s", static_cast<double>(N), steps, "train");
   }
   for (int64_t K : {int64_t{1}, int64_t{16}}) {
     std::vector<uint8_t> obs(K * 3 * S * S), starts(K, 0);
@@ -213,14 +327,18 @@ int RunNnBench(const std::vector<std::string>& args) {
     std::vector<float> av(K * V, 0.5f), h(K * H, 0.0f), c(K * H, 0.0f), logp(K), value(K);
     std::vector<int32_t> action(K);
     Rng act_rng(2);
-    auto act = [&] {
-      for (int i = 0; i < act_calls; ++i)
-        net.Act({nn::PackedObs(obs.data(), av.data(), S), starts.data(), h.data(), c.data(), K},
-                {h.data(), c.data(), action.data(), logp.data(), value.data(), nullptr}, nn::ActMode::kSample,
-                &act_rng);
-    };
-    act();
-    measure("act_steps_per_s_b" + std::to_string(K), "steps/s", static_cast<double>(K * act_calls), act,
+    std::vector<std::function<void()>> acts;
+    for (auto& net_ptr : nets) {
+      nn::PolicyNet& net = *net_ptr;
+      acts.push_back([&, &net = net] {
+        for (int i = 0; i < act_calls; ++i)
+          net.Act({nn::PackedObs(obs.data(), av.data(), S), starts.data(), h.data(), c.data(), K},
+                  {h.data(), c.data(), action.data(), logp.data(), value.data(), nullptr}, nn::ActMode::kSample,
+                  &act_rng);
+      });
+      acts.back()();
+    }
+    measure("act_steps_per_s_b" + std::to_string(K), "steps/s", static_cast<double>(K * act_calls), acts,
             "act " + std::to_string(K));
   }
   return 0;

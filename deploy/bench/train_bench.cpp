@@ -28,6 +28,9 @@
 //   a host of its own, one qs-actor on each other host, each actor host's link shaped to RATE
 //   both ways (tc tbf, e.g. 1gbit), the multihost profile as docs/multihost.md runs it; it prints
 //   end_to_end_env_steps_per_s_hosts with the median of the per-pair ratios to loopback.
+//   --bf16 also runs qs-train with --set network.precision=bf16 (learner and actors) --e2e-reps
+//   times, alternating with the plain runs (fp32 unless the config says otherwise), and prints
+//   end_to_end_env_steps_per_s_bf16 with the median of the per-pair ratios to plain.
 #include <omp.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -97,7 +100,8 @@ int RunTrainBench(const std::vector<std::string>& args) {
   cli.AddFlag("--actor-nice", "N", "passed to qs-train (default: qs-train's own)");
   cli.AddSwitch("--no-end-to-end", "only the component rates");
   cli.AddSwitch("--secure", "also end to end with qs-train --secure (DDS Security), alternating with the plain run");
-  cli.AddFlag("--e2e-reps", "N", "with --secure or --link-rate: end-to-end runs of each kind", "3");
+  cli.AddSwitch("--bf16", "also end to end with network.precision=bf16, alternating with the plain run");
+  cli.AddFlag("--e2e-reps", "N", "with --secure, --bf16 or --link-rate: end-to-end runs of each kind", "3");
   cli.AddFlag("--link-rate", "RATE",
               "also end to end across namespace hosts, each actor host's link shaped to RATE (e.g. 1gbit; root)");
   cli.Parse(static_cast<int>(argv.size()), argv.data());
@@ -244,7 +248,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
     for (pid_t a : actor_pids) waitpid(a, nullptr, 0);
     return status;
   };
-  enum class Kind { kPlain, kSecure, kHosts };
+  enum class Kind { kPlain, kSecure, kHosts, kBf16 };
   auto end_to_end = [&](Kind kind, int rep) {
     char tmpl[] = "/tmp/qs-bench-train-XXXXXX";
     if (!mkdtemp(tmpl)) throw IoError("cannot create a folder in /tmp");
@@ -257,6 +261,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
     for (const auto& s : cli.GetAll("--set")) child.insert(child.end(), {"--set", s});
     if (cli.Has("--actor-nice")) child.insert(child.end(), {"--actor-nice", cli.Get("--actor-nice")});
     if (secure) child.push_back("--secure");  // its keystore in the run folder, made by qs-keys
+    if (kind == Kind::kBf16) child.insert(child.end(), {"--set", "network.precision=bf16"});
     // A domain of its own, so that other runs on this host are not disturbed (and do not disturb).
     child.insert(child.end(), {"--domain", std::to_string(100 + (getpid() + rep) % 100)});
     const int status = kind == Kind::kHosts ? across_hosts(dir) : RunChild(child, dir + "/qs-train.log");
@@ -284,18 +289,24 @@ int RunTrainBench(const std::vector<std::string>& args) {
                                std::to_string(updates + 1) + "; see " + dir);
     }
     std::filesystem::remove_all(dir);
-    const char* kind_name = kind == Kind::kSecure ? " secured" : kind == Kind::kHosts ? " across hosts" : "";
+    const char* kind_name = kind == Kind::kSecure ? " secured"
+                            : kind == Kind::kHosts ? " across hosts"
+                            : kind == Kind::kBf16  ? " bf16"
+                                                   : "";
     std::fprintf(stderr, "end to end%s, rep %d: %.1f env steps/s\n", kind_name, rep, Median(rates));
     return EndToEnd{Median(rates), (last_steps - first_steps) / (last_wall - first_wall), lag / rates.size(),
                     rates.size()};
   };
-  const bool secure = cli.GetSwitch("--secure");
-  const int e2e_reps = secure || lan ? cli.GetInt("--e2e-reps") : 1;
+  const bool secure = cli.GetSwitch("--secure"), bf16 = cli.GetSwitch("--bf16");
+  if (bf16 && nn::RunnablePrecision(nn::Precision::kBf16) != nn::Precision::kBf16)
+    throw ConfigError("--bf16: this CPU has no AVX512_BF16");
+  const int e2e_reps = secure || lan || bf16 ? cli.GetInt("--e2e-reps") : 1;
   RequireRange("--e2e-reps", e2e_reps, 1, 100);
-  std::vector<EndToEnd> plain, secured, hosts;
+  std::vector<EndToEnd> plain, secured, hosts, bf16_runs;
   for (int r = 0; r < e2e_reps; ++r) {
     // Alternate the order, so that load from other processes falls on all alike.
     if (r % 2 == 1) {
+      if (bf16) bf16_runs.push_back(end_to_end(Kind::kBf16, r));
       if (lan) hosts.push_back(end_to_end(Kind::kHosts, r));
       if (secure) secured.push_back(end_to_end(Kind::kSecure, r));
     }
@@ -303,6 +314,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
     if (r % 2 == 0) {
       if (secure) secured.push_back(end_to_end(Kind::kSecure, r));
       if (lan) hosts.push_back(end_to_end(Kind::kHosts, r));
+      if (bf16) bf16_runs.push_back(end_to_end(Kind::kBf16, r));
     }
   }
   auto median_of = [](const std::vector<EndToEnd>& v, double EndToEnd::*field) {
@@ -323,6 +335,12 @@ int RunTrainBench(const std::vector<std::string>& args) {
     for (int r = 0; r < e2e_reps; ++r) ratios.push_back(secured[r].median / plain[r].median);
     Print({"train", "end_to_end_env_steps_per_s_secured", "steps/s", median_of(secured, &EndToEnd::median),
            "end_to_end_env_steps_per_s", Median(ratios), e2e_reps, details(secured)});
+  }
+  if (bf16) {
+    std::vector<double> ratios;
+    for (int r = 0; r < e2e_reps; ++r) ratios.push_back(bf16_runs[r].median / plain[r].median);
+    Print({"train", "end_to_end_env_steps_per_s_bf16", "steps/s", median_of(bf16_runs, &EndToEnd::median),
+           "end_to_end_env_steps_per_s", Median(ratios), e2e_reps, details(bf16_runs)});
   }
   if (lan) {
     std::vector<double> ratios;

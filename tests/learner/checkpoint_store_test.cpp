@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -24,10 +25,11 @@ namespace {
 namespace fs = std::filesystem;
 using qs::testing::TempDir;
 
-RunConfig ToyRun() {
+RunConfig ToyRun(const std::string& precision = "fp32") {
   RunConfig run;
   run.set_run_id("ckpt-test");
   NetworkConfig* n = run.mutable_network();
+  n->set_precision(precision);
   n->set_image_size(36);
   n->set_conv1_channels(2);
   n->set_conv2_channels(2);
@@ -91,9 +93,10 @@ std::vector<std::string> Names(const std::vector<std::string>& paths) {
   return out;
 }
 
-TEST(CheckpointStoreTest, RestoreIsBitIdenticalAndTheNextUpdateMatches) {
+// Save after two updates, restore into a learner with other weights, and compare everything,
+// then the next update of both.
+void ExpectRestoreIsBitIdenticalAndTheNextUpdateMatches(const RunConfig& run) {
   TempDir dir;
-  const RunConfig run = ToyRun();
   Rollouts data(run);
   Learner a(run);
   const RolloutBatch b1 = data.Next(), b2 = data.Next(), b3 = data.Next();
@@ -147,6 +150,49 @@ TEST(CheckpointStoreTest, RestoreIsBitIdenticalAndTheNextUpdateMatches) {
   EXPECT_EQ(ub.version, 3u);
   EXPECT_TRUE(SameBits(a.net.params(), b.net.params(), P));
   EXPECT_TRUE(SameBits(a.updater.optimizer().v().data(), b.updater.optimizer().v().data(), P));
+}
+
+TEST(CheckpointStoreTest, RestoreIsBitIdenticalAndTheNextUpdateMatches) {
+  ExpectRestoreIsBitIdenticalAndTheNextUpdateMatches(ToyRun());
+}
+
+// In bf16 too: the checkpoint holds fp32 parameters, and the restored network rounds its bf16
+// copy from them exactly as the uninterrupted one did.
+TEST(CheckpointStoreTest, Bf16RestoreIsBitIdenticalAndTheNextUpdateMatches) {
+  if (!nn::CpuHasBf16()) GTEST_SKIP() << "this CPU has no AVX512_BF16";
+  const RunConfig run = ToyRun("bf16");
+  ASSERT_EQ(Learner(run).net.precision(), nn::Precision::kBf16);
+  ExpectRestoreIsBitIdenticalAndTheNextUpdateMatches(run);
+}
+
+// A run may change precision at a resume (qs-train --resume --set network.precision=bf16): the
+// checkpoint's fp32 state lands bit for bit, and the next update trains from it.
+TEST(CheckpointStoreTest, AnFp32CheckpointResumesInBf16) {
+  if (!nn::CpuHasBf16()) GTEST_SKIP() << "this CPU has no AVX512_BF16";
+  TempDir dir;
+  const RunConfig fp32 = ToyRun(), bf16 = ToyRun("bf16");
+  Rollouts data(fp32);
+  Learner a(fp32);
+  const RolloutBatch b1 = data.Next(), b2 = data.Next();
+  ASSERT_FALSE(a.updater.Update(b1).skipped);
+  LearnerState ls;
+  ls.update_count = 1;
+  CheckpointStore store(dir / "run/checkpoints", 3);
+  store.Save(a.updater, fp32, ls);
+  Learner b(bf16, /*init_seed=*/12345);
+  ASSERT_EQ(b.net.precision(), nn::Precision::kBf16);
+  const auto loaded = store.LoadLatest(&b.net.layout());
+  ASSERT_TRUE(loaded.has_value());
+  Restore(loaded->checkpoint, &b.updater);
+  const size_t P = static_cast<size_t>(a.net.num_params());
+  EXPECT_TRUE(SameBits(a.net.params(), b.net.params(), P));
+  EXPECT_TRUE(SameBits(a.updater.optimizer().v().data(), b.updater.optimizer().v().data(), P));
+  const UpdateStats ua = a.updater.Update(b2), ub = b.updater.Update(b2);
+  ASSERT_FALSE(ub.skipped) << ub.skip_reason;
+  EXPECT_EQ(ub.version, 2u);
+  // The same update in the other precision: close, not equal.
+  EXPECT_NE(ua.loss, ub.loss);
+  EXPECT_NEAR(ub.loss, ua.loss, 0.05 * std::abs(ua.loss) + 1e-3);
 }
 
 TEST(CheckpointStoreTest, WithoutTheShuffleStateTheNextUpdateWouldDiffer) {

@@ -21,8 +21,9 @@ struct Result {
   double final_mean = 0;      // mean episode reward of the last batch
 };
 
-Result Train(bool feed_forward, int max_updates) {
+Result Train(bool feed_forward, int max_updates, nn::Precision precision = nn::Precision::kFp32) {
   nn::PolicyNetConfig nc;
+  nc.precision = precision;
   nc.image_size = 36;  // blank images: the smallest the three convolutions accept
   nc.conv1_channels = 2;
   nc.conv2_channels = 2;
@@ -82,6 +83,16 @@ TEST(MemoryTaskTest, LstmPolicySolvesWhatAFeedForwardPolicyCannot) {
   const Result ff = Train(true, std::max(lstm.updates_to_solve, 20) + 20);
   EXPECT_LT(ff.updates_to_solve, 0);
   EXPECT_LT(ff.final_mean, 0.7) << "a memoryless policy should be stuck near 0.5";
+}
+
+// The same task with bf16 products (network.precision bf16) in the learner and the collector.
+TEST(MemoryTaskTest, Bf16LstmPolicySolvesTheTask) {
+  if (!nn::CpuHasBf16()) GTEST_SKIP() << "this CPU has no AVX512_BF16";
+  constexpr int kMaxUpdates = 150;
+  const Result lstm = Train(false, kMaxUpdates, nn::Precision::kBf16);
+  EXPECT_GE(lstm.updates_to_solve, 0) << "bf16 PPO+LSTM did not reach 0.9 mean reward in " << kMaxUpdates
+                                      << " updates (last batch " << lstm.final_mean << ")";
+  std::printf("[ info ] bf16 LSTM solved the cue task after %d updates\n", lstm.updates_to_solve);
 }
 
 }  // namespace
