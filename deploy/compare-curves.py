@@ -64,9 +64,9 @@ def plot(runs, window, png):
                 for point in windowed(rows, window):
                     f.write(" ".join(f"{v:g}" for v in point) + "\n")
             series.append((name.replace('"', "'"), data))
-        titles = ("mean episode return", "success rate", "H_mu at episode end")
+        titles = ("mean episode return", "success rate", "H_μ at episode end")
         script = [f'set terminal pngcairo size 1500,420 font ",10"', f'set output "{png}"',
-                  "set multiplot layout 1,3", "set grid", "set key bottom right", 'set xlabel "env steps"']
+                  "set termoption noenhanced", "set multiplot layout 1,3", "set grid", "set key bottom right", 'set xlabel "env steps"']
         for col, title in enumerate(titles, start=2):
             script.append(f'set title "{title} (mean over {window:g} steps)"')
             if col == 4:
