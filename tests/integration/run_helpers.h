@@ -25,10 +25,12 @@
 
 namespace qs::testing {
 
-// A domain of this test process: offset 20..29 is this suite's (other integration suites use
-// others), so concurrent test runs and suites never share one. At most 20 + 179 + 29 = 228.
+// A domain of this test process: each integration suite has its offsets (0..49 between them:
+// faults 20..29, security 40..49, ...), so concurrent test runs and suites never share one.
+// At most 20 + 159 + 49 = 228, below transport.domain_id's limit of 230 (a pid % 180 spread let
+// offset 40 reach 239 for some pids, and such a run refused its config).
 // Children get it as "--domain=N" (process.h: cleanup is by pid, KillChildrenOnExit).
-inline uint32_t DomainAt(uint32_t offset) { return 20 + static_cast<uint32_t>(getpid() % 180) + offset; }
+inline uint32_t DomainAt(uint32_t offset) { return 20 + static_cast<uint32_t>(getpid() % 160) + offset; }
 
 // The smallest network and batch that train over DDS: 4 chunks of 16 steps (64 env steps) per
 // update, with one env per actor.
