@@ -12,6 +12,7 @@ get_filename_component(QS_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 find_package(Protobuf REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)  # common/nn/tensor.h (ShapeString) includes it
 find_package(zstd REQUIRED)  # compressed observations (common/rollout/obs_codec.cpp)
+find_package(spdlog REQUIRED)  # common/nn/precision.cpp warns when bf16 falls back to fp32
 
 set(san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1)
 add_compile_options(${san} -fsanitize=fuzzer-no-link)
@@ -46,6 +47,7 @@ add_library(qs_fuzz_parsers STATIC ${pb_sources} ${CMAKE_BINARY_DIR}/builtin_pro
   ${QS_ROOT}/common/io/posix_file.cpp
   ${QS_ROOT}/common/io/record_file.cpp
   ${QS_ROOT}/common/nn/network_config.cpp
+  ${QS_ROOT}/common/nn/precision.cpp
   ${QS_ROOT}/common/nn/param_layout.cpp
   ${QS_ROOT}/common/nn/tensor.cpp
   ${QS_ROOT}/common/nn/weights_io.cpp
@@ -56,7 +58,7 @@ add_library(qs_fuzz_parsers STATIC ${pb_sources} ${CMAKE_BINARY_DIR}/builtin_pro
   ${QS_ROOT}/common/rollout/rollout_chunk.cpp
   ${QS_ROOT}/common/rollout/obs_codec.cpp)
 target_include_directories(qs_fuzz_parsers PUBLIC ${QS_ROOT} ${CMAKE_BINARY_DIR})
-target_link_libraries(qs_fuzz_parsers PUBLIC protobuf::libprotobuf Eigen3::Eigen zstd::libzstd_shared)
+target_link_libraries(qs_fuzz_parsers PUBLIC protobuf::libprotobuf Eigen3::Eigen zstd::libzstd_shared spdlog::spdlog)
 
 foreach(t envelope weights run_config record obs_payload)
   add_executable(${t}_fuzz ${t}_fuzz.cpp)
