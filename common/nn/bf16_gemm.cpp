@@ -190,28 +190,16 @@ void GemmBf16(const OutRef& c, const MatRef& a, const MatRef& b, bool accumulate
   thread_local AlignedVector<uint16_t> a_scratch, b_scratch;
   const Bf16Mat A = ToBf16(a, a_scratch), B = ToBf16(b, b_scratch);
 
-  const double work = static_cast<double>(m) * n * k;
-  const int max_threads = serial || omp_in_parallel() ? 1 : omp_get_max_threads();
-  const int threads = static_cast<int>(std::min<double>(max_threads, std::max(1.0, work / kParallelWork)));
-  if (threads <= 1) {
-    RunBlock(c.data, c.ld, A, B, m, n, k, accumulate);
-    return;
-  }
-  // As Gemm(): the longer side of C in blocks of whole AVX-512 vectors, one per thread.
-  const bool by_rows = m >= n;
-  const int64_t len = by_rows ? m : n;
-  const int64_t block = ((len + threads - 1) / threads + 15) / 16 * 16;
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (int t = 0; t < threads; ++t) {
-    const int64_t lo = std::min(len, t * block), hi = std::min(len, lo + block);
-    if (hi <= lo) continue;
-    if (by_rows)
-      RunBlock(c.data + lo * c.ld, c.ld, {A.data + lo * A.row_stride, A.row_stride, A.col_stride}, B, hi - lo, n, k,
-               accumulate);
-    else
-      RunBlock(c.data + lo, c.ld, A, {B.data + lo * B.col_stride, B.row_stride, B.col_stride}, m, hi - lo, k,
-               accumulate);
-  }
+  SplitProduct(
+      m, n, k, serial, [&] { RunBlock(c.data, c.ld, A, B, m, n, k, accumulate); },
+      [&](bool by_rows, int64_t lo, int64_t hi) {
+        if (by_rows)
+          RunBlock(c.data + lo * c.ld, c.ld, {A.data + lo * A.row_stride, A.row_stride, A.col_stride}, B, hi - lo, n,
+                   k, accumulate);
+        else
+          RunBlock(c.data + lo, c.ld, A, {B.data + lo * B.col_stride, B.row_stride, B.col_stride}, m, hi - lo, k,
+                   accumulate);
+      });
 }
 
 }  // namespace qs::nn

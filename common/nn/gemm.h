@@ -30,6 +30,30 @@ inline constexpr double kParallelWork = 4.0e6;
 // Turns Eigen's internal GEMM threading off, once per process.
 void UseExplicitThreading();
 
+// The threading of every product, fp32 or bf16: C [m, n] = A [m, k] · B [k, n] runs on the
+// calling thread (whole()) when serial, inside a parallel region or below kParallelWork
+// multiply-adds; otherwise the longer side of C is split in blocks that are multiples of 16
+// (whole AVX-512 vectors), one per OpenMP thread: part(by_rows, lo, hi) for rows or columns
+// [lo, hi) of C.
+template <typename Whole, typename Part>
+void SplitProduct(int64_t m, int64_t n, int64_t k, bool serial, Whole&& whole, Part&& part) {
+  const double work = static_cast<double>(m) * n * k;
+  const int max_threads = serial || omp_in_parallel() ? 1 : omp_get_max_threads();
+  const int threads = static_cast<int>(std::min<double>(max_threads, std::max(1.0, work / kParallelWork)));
+  if (threads <= 1) {
+    whole();
+    return;
+  }
+  const bool by_rows = m >= n;
+  const int64_t len = by_rows ? m : n;
+  const int64_t block = ((len + threads - 1) / threads + 15) / 16 * 16;
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int t = 0; t < threads; ++t) {
+    const int64_t lo = std::min(len, t * block), hi = std::min(len, lo + block);
+    if (hi > lo) part(by_rows, lo, hi);
+  }
+}
+
 namespace gemm_detail {
 
 template <typename M, int Options, typename S>
@@ -78,29 +102,16 @@ template <typename C, typename A, typename B>
 void Gemm(C&& c, const A& a, const B& b, bool accumulate) {
   if (gemm_detail::TryBf16(c, a, b, accumulate, false)) return;
   UseExplicitThreading();
-  const int64_t m = c.rows(), n = c.cols(), k = a.cols();
-  const double work = static_cast<double>(m) * n * k;
   auto run = [&](auto&& cc, const auto& aa, const auto& bb) {
     if (accumulate) cc.noalias() += aa * bb;
     else cc.noalias() = aa * bb;
   };
-  const int max_threads = omp_in_parallel() ? 1 : omp_get_max_threads();
-  const int threads = static_cast<int>(std::min<double>(max_threads, std::max(1.0, work / kParallelWork)));
-  if (threads <= 1) {
-    run(c, a, b);
-    return;
-  }
-  // Split the longer side of C in blocks that are multiples of 16 (whole AVX-512 vectors).
-  const bool by_rows = m >= n;
-  const int64_t len = by_rows ? m : n;
-  const int64_t block = ((len + threads - 1) / threads + 15) / 16 * 16;
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (int t = 0; t < threads; ++t) {
-    const int64_t lo = std::min(len, t * block), hi = std::min(len, lo + block);
-    if (hi <= lo) continue;
-    if (by_rows) run(c.middleRows(lo, hi - lo), a.middleRows(lo, hi - lo), b);
-    else run(c.middleCols(lo, hi - lo), a, b.middleCols(lo, hi - lo));
-  }
+  SplitProduct(
+      c.rows(), c.cols(), a.cols(), false, [&] { run(c, a, b); },
+      [&](bool by_rows, int64_t lo, int64_t hi) {
+        if (by_rows) run(c.middleRows(lo, hi - lo), a.middleRows(lo, hi - lo), b);
+        else run(c.middleCols(lo, hi - lo), a, b.middleCols(lo, hi - lo));
+      });
 }
 
 }  // namespace qs::nn

@@ -239,7 +239,7 @@ int RunNnBench(const std::vector<std::string>& args) {
         rates.push_back(static_cast<double>(m) * n * k / (NowSeconds() - t0));
       }
       const bool bf16 = p == nn::Precision::kBf16;
-      Print({"nn", name("gemm_macs_per_s", p) + (bf16 ? "" : "_fp32"), "MAC/s", Median(rates),
+      Print({"nn", bf16 ? "gemm_macs_per_s_bf16" : "gemm_macs_per_s_fp32", "MAC/s", Median(rates),
              bf16 ? "peak_bf16_macs_per_s" : "peak_fp32_macs_per_s", Median(rates) / (bf16 ? dot : fma), reps,
              "\"threads\": 1, \"shape\": \"[1024, 3136] x [3136, 256]\""});
     }
