@@ -68,4 +68,13 @@ inline float Bf16ToFloat(uint16_t v) {
   return f;
 }
 
+// One bf16 value as stored (the upper half of an fp32), a distinct type so that reading it as a
+// number always goes through Bf16ToFloat: bf16 precision keeps the convolutions' activations in it
+// (PolicyNet), at half the memory, because their consumers round them to bf16 anyway.
+struct Bf16 {
+  uint16_t bits;
+  explicit operator float() const { return Bf16ToFloat(bits); }
+};
+static_assert(sizeof(Bf16) == sizeof(uint16_t), "Bf16 arrays are rounded into as uint16_t arrays");
+
 }  // namespace qs::nn

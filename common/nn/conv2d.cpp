@@ -3,7 +3,10 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <type_traits>
 #include <vector>
+
+#include "common/nn/bf16_gemm.h"
 
 #include "common/nn/gemm.h"
 #include "common/nn/tensor.h"
@@ -78,22 +81,32 @@ int ForChunks(int64_t chunks, double work, Body&& body) {
 
 }  // namespace
 
-template <typename T, typename TIn>
+template <typename T, typename TIn, typename TOut>
 void Conv2dForward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_stride, T in_scale, const T* w,
-                   const T* b, T* out) {
+                   const T* b, TOut* out) {
+  constexpr bool kRoundOut = std::is_same_v<TOut, Bf16>;
+  static_assert(kRoundOut ? std::is_same_v<T, float> : std::is_same_v<TOut, T>, "out is T, or Bf16 for float");
   const int64_t spc = SamplesPerChunk<T>(s), chunks = (n + spc - 1) / spc;
   const int64_t pix = s.out_h() * s.out_w(), P = s.patch();
   const auto W = Mat(w, s.out_c, P);                 // [OC, P]
   const auto B = Row(b, s.out_c);                    // [OC]
   const double work = static_cast<double>(n) * pix * P * s.out_c;
   ForChunks(chunks, work, [&](int64_t c, int) {
-    thread_local AlignedVector<T> col_buf;
+    thread_local AlignedVector<T> col_buf, y_buf;
     const int64_t first = c * spc, count = std::min(spc, n - first), rows = count * pix;
     T* col = Reserve(col_buf, rows * P);             // [count * OH * OW, P]
     Im2Col(s, first, count, in, in_stride, in_scale, col);
-    auto Y = Mat(out + first * pix * s.out_c, rows, s.out_c);  // [count * OH * OW, OC]
+    TOut* chunk_out = out + first * pix * s.out_c;
+    T* y = nullptr;
+    if constexpr (kRoundOut) {
+      y = Reserve(y_buf, rows * s.out_c);           // the chunk in fp32, rounded into out below
+    } else {
+      y = chunk_out;
+    }
+    auto Y = Mat(y, rows, s.out_c);                  // [count * OH * OW, OC]
     Gemm(Y, Mat(static_cast<const T*>(col), rows, P), W.transpose(), false);
     Y.rowwise() += B;
+    if constexpr (kRoundOut) RoundToBf16(y, rows * s.out_c, reinterpret_cast<uint16_t*>(chunk_out));
   });
 }
 
@@ -131,15 +144,25 @@ void Conv2dBackward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_s
   }
 }
 
-#define QS_CONV2D_INSTANTIATE(T, TIn)                                                                      \
-  template void Conv2dForward<T, TIn>(const Conv2dShape&, int64_t, const TIn*, int64_t, T, const T*, const T*, \
-                                      T*);                                                                 \
+#define QS_CONV2D_FORWARD(T, TIn, TOut) \
+  template void Conv2dForward<T, TIn, TOut>(const Conv2dShape&, int64_t, const TIn*, int64_t, T, const T*, const T*, TOut*);
+#define QS_CONV2D_BACKWARD(T, TIn)                                                                             \
   template void Conv2dBackward<T, TIn>(const Conv2dShape&, int64_t, const TIn*, int64_t, T, const T*, const T*, \
                                        T*, T*, T*);
-QS_CONV2D_INSTANTIATE(float, float)
-QS_CONV2D_INSTANTIATE(float, uint8_t)
-QS_CONV2D_INSTANTIATE(double, double)
-QS_CONV2D_INSTANTIATE(double, uint8_t)
-#undef QS_CONV2D_INSTANTIATE
+QS_CONV2D_FORWARD(float, float, float)
+QS_CONV2D_FORWARD(float, uint8_t, float)
+QS_CONV2D_FORWARD(double, double, double)
+QS_CONV2D_FORWARD(double, uint8_t, double)
+// bf16 precision's activations: conv1 and conv2 store Bf16, conv3 feeds the FC layer in fp32.
+QS_CONV2D_FORWARD(float, uint8_t, Bf16)
+QS_CONV2D_FORWARD(float, Bf16, Bf16)
+QS_CONV2D_FORWARD(float, Bf16, float)
+QS_CONV2D_BACKWARD(float, float)
+QS_CONV2D_BACKWARD(float, uint8_t)
+QS_CONV2D_BACKWARD(float, Bf16)
+QS_CONV2D_BACKWARD(double, double)
+QS_CONV2D_BACKWARD(double, uint8_t)
+#undef QS_CONV2D_FORWARD
+#undef QS_CONV2D_BACKWARD
 
 }  // namespace qs::nn

@@ -31,12 +31,14 @@ struct Conv2dShape {
   int64_t weight_size() const { return out_c * patch(); }
 };
 
-// Sample i of the input is in + i * in_stride: [H, W, IC] values of type TIn (uint8_t observations
-// or T activations), multiplied by in_scale when read (1/255 turns uint8 into [0, 1]).
-// w [OC, K, K, IC], b [OC] -> out [N, OH, OW, OC] (overwritten).
-template <typename T, typename TIn>
+// Sample i of the input is in + i * in_stride: [H, W, IC] values of type TIn (uint8_t observations,
+// T activations, or Bf16 activations in bf16 precision), multiplied by in_scale when read (1/255
+// turns uint8 into [0, 1]).
+// w [OC, K, K, IC], b [OC] -> out [N, OH, OW, OC] (overwritten); a Bf16 out is the T result
+// rounded to nearest even.
+template <typename T, typename TIn, typename TOut>
 void Conv2dForward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_stride, T in_scale, const T* w,
-                   const T* b, T* out);
+                   const T* b, TOut* out);
 
 // dout [N, OH, OW, OC] -> dw [OC, K, K, IC] +=, db [OC] +=, and, unless din is null,
 // din [N, H, W, IC] += (sample i at din + i * in_stride). in, in_stride and in_scale as in the forward.

@@ -77,6 +77,12 @@ template <typename T>
 struct PolicyNetT<T>::Workspace {
   AlignedVector<T> a1[PolicyNetConfig::kImages];    // [N, OH1, OW1, C1] post-ReLU
   AlignedVector<T> a2[PolicyNetConfig::kImages];    // [N, OH2, OW2, C2]
+  // bf16 precision keeps a1 and a2 in bf16 instead (bf16_acts): their only readers are conv2's and
+  // conv3's products, which round them to bf16 anyway, and the ReLU masks, which rounding keeps
+  // (a positive fp32 subnormal excepted: bf16 flushes it). Same results, half their memory: they
+  // are three quarters of the minibatch's activations.
+  AlignedVector<Bf16> a1_bf16[PolicyNetConfig::kImages], a2_bf16[PolicyNetConfig::kImages];
+  bool bf16_acts = false;                           // which of the two the last forward filled
   AlignedVector<T> a3[PolicyNetConfig::kImages];    // [N, OH3, OW3, C3] = FC input (y, x, c order)
   AlignedVector<T> feat[PolicyNetConfig::kImages];  // [N, F] post-ReLU
   AlignedVector<T> av;                              // [N, V] action vector as T
@@ -102,15 +108,17 @@ struct PolicyNetT<T>::Workspace {
   LstmCache<T> critic_lstm() { return {cgates.data(), chp.data(), ccp.data(), cc.data(), ch.data()}; }
 
   int64_t bytes() const {
-    size_t n = 0;
-    for (int k = 0; k < PolicyNetConfig::kImages; ++k)
+    size_t n = 0, n_bf16 = 0;
+    for (int k = 0; k < PolicyNetConfig::kImages; ++k) {
       n += a1[k].capacity() + a2[k].capacity() + a3[k].capacity() + feat[k].capacity() + d_feat[k].capacity();
+      n_bf16 += a1_bf16[k].capacity() + a2_bf16[k].capacity();
+    }
     for (const auto* v : {&av, &emb, &x, &gates, &hp, &cp, &c, &h, &cgates, &chp, &ccp, &cc, &ch, &h0a, &c0a, &h0c,
                           &c0c, &final_h, &final_c, &actor_first, &critic_first, &actor_hidden, &logits,
                           &critic_hidden, &values, &d_a1, &d_a2, &d_a3, &d_emb, &dx, &dh, &dgates, &d_hidden,
                           &d_first, &dh_critic})
       n += v->capacity();
-    return static_cast<int64_t>(n * sizeof(T));
+    return static_cast<int64_t>(n * sizeof(T) + n_bf16 * sizeof(Bf16));
   }
 };
 
@@ -212,26 +220,38 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
   for (int k = 0; k < PolicyNetConfig::kImages; ++k)
     if (in.image[k]) used.push_back(k);
   const int n_used = static_cast<int>(used.size());
+  ws.bf16_acts = false;
+  if constexpr (std::is_same_v<T, float>) ws.bf16_acts = CurrentGemmMode().bf16;
   for (int k : used) {
-    Reserve(ws.a1[k], N * e.c1.out_size());
-    Reserve(ws.a2[k], N * e.c2.out_size());
+    if (ws.bf16_acts) {
+      Reserve(ws.a1_bf16[k], N * e.c1.out_size());
+      Reserve(ws.a2_bf16[k], N * e.c2.out_size());
+    } else {
+      Reserve(ws.a1[k], N * e.c1.out_size());
+      Reserve(ws.a2[k], N * e.c2.out_size());
+    }
     Reserve(ws.a3[k], N * e.c3.out_size());
     Reserve(ws.feat[k], N * F);
   }
-  auto encode = [&](int k) {
+  // a1 and a2 are T or Bf16 (ws.bf16_acts).
+  auto encode_into = [&](int k, auto* a1, auto* a2) {
     const auto& o = off_->enc[k];
-    T* a1 = ws.a1[k].data();
-    T* a2 = ws.a2[k].data();
     T* a3 = ws.a3[k].data();
     T* feat = ws.feat[k].data();
     Conv2dForward<T, uint8_t>(e.c1, N, obs.images[k], obs.image_stride, scale, P + o.c1w, P + o.c1b, a1);
-    ReluForward<T>(N * e.c1.out_size(), a1);
-    Conv2dForward<T, T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, P + o.c2b, a2);
-    ReluForward<T>(N * e.c2.out_size(), a2);
-    Conv2dForward<T, T>(e.c3, N, a2, e.c2.out_size(), T(1), P + o.c3w, P + o.c3b, a3);
+    ReluForward(N * e.c1.out_size(), a1);
+    Conv2dForward<T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, P + o.c2b, a2);
+    ReluForward(N * e.c2.out_size(), a2);
+    Conv2dForward<T>(e.c3, N, a2, e.c2.out_size(), T(1), P + o.c3w, P + o.c3b, a3);
     ReluForward<T>(N * e.c3.out_size(), a3);
     LinearForward<T>(e.fc, N, a3, P + o.fcw, P + o.fcb, feat);
     ReluForward<T>(N * F, feat);
+  };
+  auto encode = [&](int k) {
+    if constexpr (std::is_same_v<T, float>) {
+      if (ws.bf16_acts) return encode_into(k, ws.a1_bf16[k].data(), ws.a2_bf16[k].data());
+    }
+    encode_into(k, ws.a1[k].data(), ws.a2[k].data());
   };
   // A few samples (Act for one or two envs) are too little work to split inside a layer; run the
   // encoders side by side instead, each on one thread. Larger batches split every layer.
@@ -478,23 +498,31 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
 
   // Encoders, last first.
   const T scale = T(1) / T(255);
-  for (int k = PolicyNetConfig::kImages - 1; k >= 0; --k) {
-    if (!inputs.image[k]) continue;
+  // a1 and a2 as the forward stored them: T or Bf16 (ws.bf16_acts).
+  auto encoder_backward = [&](int k, const auto* a1, const auto* a2) {
     const auto& o = off_->enc[k];
     ReluBackward<T>(N * F, ws.feat[k].data(), d_feat[k]);
     T* d_a3 = zeroed(ws.d_a3, N * e.c3.out_size());
     LinearBackward<T>(e.fc, N, ws.a3[k].data(), P + o.fcw, d_feat[k], d_a3, G + o.fcw, G + o.fcb);
     ReluBackward<T>(N * e.c3.out_size(), ws.a3[k].data(), d_a3);
     T* d_a2 = zeroed(ws.d_a2, N * e.c2.out_size());
-    Conv2dBackward<T, T>(e.c3, N, ws.a2[k].data(), e.c2.out_size(), T(1), P + o.c3w, d_a3, G + o.c3w, G + o.c3b,
-                         d_a2);
-    ReluBackward<T>(N * e.c2.out_size(), ws.a2[k].data(), d_a2);
+    Conv2dBackward<T>(e.c3, N, a2, e.c2.out_size(), T(1), P + o.c3w, d_a3, G + o.c3w, G + o.c3b, d_a2);
+    ReluBackward(N * e.c2.out_size(), a2, d_a2);
     T* d_a1 = zeroed(ws.d_a1, N * e.c1.out_size());
-    Conv2dBackward<T, T>(e.c2, N, ws.a1[k].data(), e.c1.out_size(), T(1), P + o.c2w, d_a2, G + o.c2w, G + o.c2b,
-                         d_a1);
-    ReluBackward<T>(N * e.c1.out_size(), ws.a1[k].data(), d_a1);
+    Conv2dBackward<T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, d_a2, G + o.c2w, G + o.c2b, d_a1);
+    ReluBackward(N * e.c1.out_size(), a1, d_a1);
     Conv2dBackward<T, uint8_t>(e.c1, N, in.obs.images[k], in.obs.image_stride, scale, P + o.c1w, d_a1, G + o.c1w,
                                G + o.c1b, nullptr);
+  };
+  for (int k = PolicyNetConfig::kImages - 1; k >= 0; --k) {
+    if (!inputs.image[k]) continue;
+    if constexpr (std::is_same_v<T, float>) {
+      if (ws.bf16_acts) {
+        encoder_backward(k, ws.a1_bf16[k].data(), ws.a2_bf16[k].data());
+        continue;
+      }
+    }
+    encoder_backward(k, ws.a1[k].data(), ws.a2[k].data());
   }
 }
 

@@ -128,25 +128,31 @@ UpdateMemory MeasureUpdateMemory(nn::Precision precision) {
   if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
   const pid_t pid = fork();
   if (pid == 0) {
-    close(fds[0]);
-    UpdateMemory m;
-    m.rss_before_mb = PeakRssMb();
-    nn::PolicyNetConfig cfg;
-    cfg.precision = precision;
-    nn::PolicyNet net(cfg);
-    PpoConfig pc;  // Table 4.1: 16 envs x 512 steps, 1024-sample minibatches, 2 epochs
-    PpoUpdater updater(pc, &net);
-    RolloutBatch batch;
-    batch.Allocate(pc.n_envs(), pc.n_steps(), pc.seq_len(), cfg.image_size, cfg.action_vector_size,
-                   cfg.state_size());
-    Rng rng(1);
-    FillRandomBatch(&batch, rng);
-    const UpdateStats s = updater.Update(batch);
-    m.peak_rss_mb = s.skipped ? -1 : PeakRssMb();
-    m.seconds = s.seconds;
-    m.samples_per_s = s.samples_per_s;
-    const bool ok = write(fds[1], &m, sizeof m) == static_cast<ssize_t>(sizeof m);
-    _exit(ok && !s.skipped ? 0 : 1);
+    // The child: it never returns into the parent's code, not even by an exception.
+    try {
+      close(fds[0]);
+      UpdateMemory m;
+      m.rss_before_mb = PeakRssMb();
+      nn::PolicyNetConfig cfg;
+      cfg.precision = precision;
+      nn::PolicyNet net(cfg);
+      PpoConfig pc;  // Table 4.1: 16 envs x 512 steps, 1024-sample minibatches, 2 epochs
+      PpoUpdater updater(pc, &net);
+      RolloutBatch batch;
+      batch.Allocate(pc.n_envs(), pc.n_steps(), pc.seq_len(), cfg.image_size, cfg.action_vector_size,
+                     cfg.state_size());
+      Rng rng(1);
+      FillRandomBatch(&batch, rng);
+      const UpdateStats s = updater.Update(batch);
+      m.peak_rss_mb = s.skipped ? -1 : PeakRssMb();
+      m.seconds = s.seconds;
+      m.samples_per_s = s.samples_per_s;
+      const bool ok = write(fds[1], &m, sizeof m) == static_cast<ssize_t>(sizeof m);
+      _exit(ok && !s.skipped ? 0 : 1);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "qs-bench nn: the memory child failed: %s\n", e.what());
+      _exit(1);
+    }
   }
   close(fds[1]);
   UpdateMemory m;

@@ -31,6 +31,7 @@
 #include "common/nn/lstm.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/precision.h"
+#include "common/nn/relu.h"
 #include "common/nn/tensor.h"
 #include "common/random.h"
 
@@ -251,6 +252,82 @@ TEST(Bf16Test, Conv2dForwardAndBackwardWithinTheBound) {
     ExpectWithinBound(name + " dw", dw16, dw32, dwb, n * s.out_h() * s.out_w());
     if (!first) ExpectWithinBound(name + " dx", din16, din32, dinb, s.out_c * s.kernel * s.kernel);
   }
+}
+
+// The ReLU on stored bf16 activations is the fp32 ReLU followed by the rounding, and its backward
+// mask is the fp32 mask of the rounded value, for every kind of value.
+TEST(Bf16Test, ReluOnBf16ActivationsCommutesWithTheRounding) {
+  Rng rng(6);
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> x = {0.0f, -0.0f, 1.0f, -1.0f, inf, -inf, std::numeric_limits<float>::quiet_NaN(),
+                          -std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::min(),
+                          -std::numeric_limits<float>::min(), std::numeric_limits<float>::denorm_min()};
+  for (int i = 0; i < 3000; ++i) {
+    uint32_t bits = static_cast<uint32_t>(rng.Below(uint64_t{1} << 32));
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    x.push_back(f);
+    x.push_back(static_cast<float>(rng.Uniform(-2, 2)));
+  }
+  const int64_t n = static_cast<int64_t>(x.size());
+  std::vector<Bf16> stored(x.size());
+  RoundToBf16(x.data(), n, reinterpret_cast<uint16_t*>(stored.data()));
+  ReluForward(n, stored.data());
+  std::vector<float> relu = x;
+  ReluForward<float>(n, relu.data());
+  std::vector<uint16_t> want(x.size());
+  RoundToBf16(relu.data(), n, want.data());
+  std::vector<float> dy(x.size(), 1.0f);
+  ReluBackward(n, stored.data(), dy.data());
+  for (int64_t i = 0; i < n; ++i) {
+    ASSERT_EQ(stored[i].bits, want[i]) << "x[" << i << "] = " << x[i];
+    const float r = Bf16ToFloat(want[i]);
+    ASSERT_EQ(dy[i], r > 0 ? 1.0f : 0.0f) << "x[" << i << "] = " << x[i];
+  }
+}
+
+// bf16 precision stores conv1's and conv2's outputs in Bf16: a Bf16 output is the fp32 output
+// rounded, and a Bf16 input gives what its values in fp32 give, bit for bit, forward and backward.
+TEST(Bf16Test, Conv2dWithBf16StorageIsTheRoundedFp32Path) {
+  SKIP_WITHOUT_BF16();
+  Rng rng(7);
+  const ScopedGemmMode mode({true, nullptr});
+  const Conv2dShape s{20, 20, 32, 64, 4, 2}, s1{84, 84, 1, 32, 8, 4};
+  const int64_t n = 40;  // several chunks, run on the OpenMP threads
+  std::vector<uint8_t> img(n * s1.in_size());
+  for (auto& v : img) v = static_cast<uint8_t>(rng.Below(256));
+  const auto w1 = Random(s1.weight_size(), rng, -0.1, 0.1), b1 = Random(s1.out_c, rng),
+             w = Random(s.weight_size(), rng, -0.1, 0.1), b = Random(s.out_c, rng),
+             dout = Random(n * s.out_size(), rng);
+  // Bf16 out from uint8 images (conv1).
+  std::vector<float> y1(n * s1.out_size());
+  std::vector<Bf16> y1_bf16(y1.size());
+  Conv2dForward<float, uint8_t>(s1, n, img.data(), s1.in_size(), 1.0f / 255, w1.data(), b1.data(), y1.data());
+  Conv2dForward<float, uint8_t>(s1, n, img.data(), s1.in_size(), 1.0f / 255, w1.data(), b1.data(), y1_bf16.data());
+  std::vector<uint16_t> rounded(y1.size());
+  RoundToBf16(y1.data(), static_cast<int64_t>(y1.size()), rounded.data());
+  for (size_t i = 0; i < y1.size(); ++i) ASSERT_EQ(y1_bf16[i].bits, rounded[i]) << "conv1 output " << i;
+  // Bf16 in (conv2 reading conv1's output), to fp32 and to Bf16 out, and the backward.
+  std::vector<float> in_fp32(y1.size());
+  for (size_t i = 0; i < y1.size(); ++i) in_fp32[i] = static_cast<float>(y1_bf16[i]);
+  std::vector<float> y_ref(n * s.out_size()), y(n * s.out_size());
+  std::vector<Bf16> y_bf16(y.size());
+  Conv2dForward<float, float>(s, n, in_fp32.data(), s.in_size(), 1.0f, w.data(), b.data(), y_ref.data());
+  Conv2dForward<float, Bf16>(s, n, y1_bf16.data(), s.in_size(), 1.0f, w.data(), b.data(), y.data());
+  Conv2dForward<float, Bf16>(s, n, y1_bf16.data(), s.in_size(), 1.0f, w.data(), b.data(), y_bf16.data());
+  EXPECT_EQ(y, y_ref) << "Bf16 input";
+  rounded.resize(y_ref.size());
+  RoundToBf16(y_ref.data(), static_cast<int64_t>(y_ref.size()), rounded.data());
+  for (size_t i = 0; i < y.size(); ++i) ASSERT_EQ(y_bf16[i].bits, rounded[i]) << "conv2 output " << i;
+  std::vector<float> dw_ref(s.weight_size(), 0), db_ref(s.out_c, 0), din_ref(n * s.in_size(), 0);
+  std::vector<float> dw(dw_ref), db(db_ref), din(din_ref);
+  Conv2dBackward<float, float>(s, n, in_fp32.data(), s.in_size(), 1.0f, w.data(), dout.data(), dw_ref.data(),
+                               db_ref.data(), din_ref.data());
+  Conv2dBackward<float, Bf16>(s, n, y1_bf16.data(), s.in_size(), 1.0f, w.data(), dout.data(), dw.data(), db.data(),
+                              din.data());
+  EXPECT_EQ(dw, dw_ref);
+  EXPECT_EQ(db, db_ref);
+  EXPECT_EQ(din, din_ref);
 }
 
 double RelativeL2(const float* got, const float* want, int64_t n) {
