@@ -8,9 +8,11 @@
 #include "actor/baselines/greedy_policy.h"
 #include "actor/baselines/random_policy.h"
 #include "common/error.h"
+#include "common/nn/categorical.h"
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
+#include "common/random.h"
 
 namespace qs {
 namespace {
@@ -91,10 +93,6 @@ class NetworkFactory final : public PolicyFactory {
     free_.push_back(std::move(net));
   }
   const PolicySpec& spec() const { return spec_; }
-  uint64_t NextGroupSeed() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return DeriveSeed(spec_.sample_seed, groups_++);
-  }
 
  private:
   PolicySpec spec_;
@@ -104,19 +102,23 @@ class NetworkFactory final : public PolicyFactory {
   std::string name_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<nn::PolicyNet>> free_;
-  uint64_t groups_ = 0;
 };
 
 class NetworkEval final : public EvalPolicy {
  public:
-  explicit NetworkEval(NetworkFactory* f) : factory_(f), net_(f->Lease()), rng_(f->NextGroupSeed()) {}
+  explicit NetworkEval(NetworkFactory* f) : factory_(f), net_(f->Lease()) {}
   ~NetworkEval() override { factory_->Return(std::move(net_)); }
 
-  void Begin(const std::vector<SearchEnv*>& envs, const std::vector<uint64_t>&) override {
+  // Each episode samples from a stream of its own, derived from its world seed: a sampled
+  // episode is the same whatever the thread count, the batch, the other episodes of its group or
+  // the order in which threads took the groups, so `--seed-base S --episodes 1` replays episode S.
+  void Begin(const std::vector<SearchEnv*>& envs, const std::vector<uint64_t>& seeds) override {
     const int64_t k = static_cast<int64_t>(envs.size()), hidden = net_->config().state_size();
     h_.assign(k * hidden, 0.0f);
     c_.assign(k * hidden, 0.0f);
     start_.assign(k, 1);
+    rngs_.clear();
+    for (uint64_t seed : seeds) rngs_.emplace_back(DeriveSeed(factory_->spec().sample_seed, seed));
   }
 
   void Act(const std::vector<SearchEnv*>& envs, std::vector<int>* actions) override {
@@ -135,6 +137,9 @@ class NetworkEval final : public EvalPolicy {
     act_.resize(k);
     logp_.resize(k);
     value_.resize(k);
+    const int64_t a = net_->config().n_actions;
+    logits_.resize(k * a);
+    logp_all_.resize(k * a);
     nn::PolicyNet::ActInput in;
     in.obs = nn::PackedObs(obs_.data(), vec_.data(), s, inputs);
     in.episode_start = start_.data();
@@ -147,16 +152,23 @@ class NetworkEval final : public EvalPolicy {
     out.action = act_.data();
     out.logp = logp_.data();
     out.value = value_.data();
-    net_->Act(in, out, factory_->spec().sample ? nn::ActMode::kSample : nn::ActMode::kGreedy, &rng_);
+    out.logits = logits_.data();
+    net_->Act(in, out, nn::ActMode::kGreedy, nullptr);
     std::fill(start_.begin(), start_.end(), 0);
-    for (int64_t i = 0; i < k; ++i) (*actions)[i] = act_[i];
+    if (!factory_->spec().sample) {
+      for (int64_t i = 0; i < k; ++i) (*actions)[i] = act_[i];
+      return;
+    }
+    // Sampled as Act samples (inverse CDF on the log-softmax), from each episode's stream.
+    nn::LogSoftmax<float>(k, a, logits_.data(), logp_all_.data());
+    for (int64_t i = 0; i < k; ++i) (*actions)[i] = nn::SampleCategorical<float>(logp_all_.data() + i * a, a, rngs_[i]);
   }
 
  private:
   NetworkFactory* factory_;
   std::unique_ptr<nn::PolicyNet> net_;
-  Rng rng_;
-  std::vector<float> h_, c_, vec_, logp_, value_;
+  std::vector<Rng> rngs_;  // one sampling stream per episode of the group
+  std::vector<float> h_, c_, vec_, logp_, value_, logits_, logp_all_;
   std::vector<uint8_t> obs_, start_;
   std::vector<int32_t> act_;
 };

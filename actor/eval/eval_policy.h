@@ -42,7 +42,7 @@ class PolicyFactory {
 struct PolicySpec {
   std::string policy;          // "random", "greedy" or a weights file path
   bool sample = false;         // network only: sample from the policy instead of argmax
-  uint64_t sample_seed = 1;    // network only: seed of the sampling stream of each group
+  uint64_t sample_seed = 1;    // network only: with each episode's world seed, its sampling stream
   int batch = 8;               // network only: K
   std::string name;            // overrides the method name (default: "random", "greedy", file stem)
 };

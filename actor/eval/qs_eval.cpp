@@ -35,7 +35,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--batch", "K", "network: envs per batched Act call", "8");
   cli.AddFlag("--media", "N", "trajectory figure and MP4 video for the first N episodes", "1");
   cli.AddSwitch("--sample", "network: sample actions from the policy instead of taking the argmax");
-  cli.AddFlag("--sample-seed", "S", "network: seed of the sampling streams", "1");
+  cli.AddFlag("--sample-seed", "S", "network: seed of the sampling streams (one per episode, with its world seed)", "1");
   cli.AddSwitch("--no-plots", "skip the gnuplot figures");
   cli.AddRunConfigFlags();
   cli.Parse(argc, argv);

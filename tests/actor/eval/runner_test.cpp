@@ -9,6 +9,9 @@
 #include "actor/eval/runner.h"
 #include "common/config/scenario.h"
 #include "common/error.h"
+#include "common/nn/network_config.h"
+#include "common/nn/policy_net.h"
+#include "common/nn/weights_io.h"
 #include "tests/temp_dir.h"
 
 namespace qs {
@@ -75,6 +78,55 @@ TEST(Runner, ResultsDoNotDependOnTheThreadCount) {
       EXPECT_EQ(a[i].invalid_actions, b[i].invalid_actions) << p;
     }
   }
+}
+
+// A sampled network episode depends only on its world seed (and --sample-seed): not on the
+// thread count, the batch, or which other episodes share its group.
+TEST(Runner, SampledEpisodesDependOnlyOnTheirWorldSeed) {
+  const testing::TempDir tmp;
+  RunConfig cfg;
+  NetworkConfig& net_cfg = *cfg.mutable_network();
+  net_cfg.set_conv1_channels(2);
+  net_cfg.set_conv2_channels(2);
+  net_cfg.set_conv3_channels(2);
+  net_cfg.set_encoder_features(8);
+  net_cfg.set_action_features(4);
+  net_cfg.set_lstm_hidden(8);
+  net_cfg.set_head_hidden(4);
+  nn::PolicyNetConfig pc = nn::FromProto(net_cfg);
+  pc.init_seed = 5;
+  nn::PolicyNet net(pc);
+  // A flat policy: untrained logits scaled up would make sampling nearly argmax.
+  for (const auto& t : net.layout().tensors())
+    if (t.name == "actor.out.weight")
+      for (int64_t i = 0; i < t.size(); ++i) net.params()[t.offset + i] = 0.0f;
+  const std::string path = (fs::path(tmp.path()) / "w.pb").string();
+  nn::SaveWeightsFile(path, nn::ToWeightsProto(net, 1));
+  auto run = [&](std::vector<uint64_t> seeds, int threads, int batch, uint64_t sample_seed) {
+    EvalOptions o;
+    o.scenario = ScenarioPreset("single-room");
+    o.env = SmallEnv(16, 0.05f);
+    o.seeds = std::move(seeds);
+    o.threads = threads;
+    PolicySpec spec;
+    spec.policy = path;
+    spec.sample = true;
+    spec.batch = batch;
+    spec.sample_seed = sample_seed;
+    auto factory = MakePolicyFactory(spec, cfg);
+    return RunEvaluation(o, *factory);
+  };
+  const auto a = run({3, 4, 5, 6, 7}, 1, 2, 1), b = run({3, 4, 5, 6, 7}, 3, 3, 1), one = run({6}, 1, 1, 1),
+             other = run({3, 4, 5, 6, 7}, 1, 2, 2);
+  ASSERT_EQ(a.size(), 5u);
+  int differs = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].h_mu, b[i].h_mu) << "seed " << a[i].seed;
+    EXPECT_EQ(a[i].ret_full, b[i].ret_full) << "seed " << a[i].seed;
+    differs += a[i].h_mu != other[i].h_mu;
+  }
+  EXPECT_EQ(one[0].h_mu, a[3].h_mu) << "episode 6 replayed alone";
+  EXPECT_GT(differs, 0) << "--sample-seed changes nothing";
 }
 
 TEST(Runner, EvalSeedsStayInTheEvaluationRange) {
