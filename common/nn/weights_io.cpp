@@ -1,9 +1,11 @@
 #include "common/nn/weights_io.h"
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "common/error.h"
 
@@ -56,13 +58,30 @@ uint64_t LoadWeightsProto(const PolicyWeights& msg, const ParamLayout& layout, f
                         std::to_string(m.offset()) + ") does not match " + ts[i].name + ' ' +
                         ShapeString(ts[i].shape) + " @" + std::to_string(ts[i].offset));
   }
-  if (msg.parameters_size() != layout.size())
-    throw LayoutError("weights hold " + std::to_string(msg.parameters_size()) + " values, the layout needs " +
+  const bool fp16 = msg.has_parameters_fp16();
+  if (fp16 && msg.parameters_size() > 0)
+    throw LayoutError("weights hold both fp32 parameters and parameters_fp16; a weights file has one or the other");
+  if (fp16 && msg.parameters_fp16().size() % 2 != 0)
+    throw LayoutError("weights parameters_fp16 hold " + std::to_string(msg.parameters_fp16().size()) +
+                      " bytes, not a whole number of fp16 values");
+  const int64_t n = fp16 ? static_cast<int64_t>(msg.parameters_fp16().size() / 2) : msg.parameters_size();
+  if (n != layout.size())
+    throw LayoutError("weights hold " + std::to_string(n) + (fp16 ? " fp16" : "") + " values, the layout needs " +
                       std::to_string(layout.size()));
-  for (int64_t i = 0; i < layout.size(); ++i)
-    if (!std::isfinite(msg.parameters(static_cast<int>(i))))
+  std::vector<float> values(static_cast<size_t>(n));
+  if (fp16) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(msg.parameters_fp16().data());
+    for (int64_t i = 0; i < n; ++i) {
+      const auto bits = static_cast<uint16_t>(bytes[2 * i] | (bytes[2 * i + 1] << 8));  // little-endian
+      values[static_cast<size_t>(i)] = static_cast<float>(Eigen::half(Eigen::half_impl::raw_uint16_to_half(bits)));
+    }
+  } else {
+    std::copy(msg.parameters().begin(), msg.parameters().end(), values.begin());
+  }
+  for (int64_t i = 0; i < n; ++i)
+    if (!std::isfinite(values[static_cast<size_t>(i)]))
       throw LayoutError("weights value " + std::to_string(i) + " (in " + layout.TensorAt(i).name + ") is not finite");
-  std::copy(msg.parameters().begin(), msg.parameters().end(), params);
+  std::copy(values.begin(), values.end(), params);
   return msg.version();
 }
 

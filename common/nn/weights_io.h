@@ -21,7 +21,9 @@ inline PolicyWeights ToWeightsProto(const PolicyNet& net, uint64_t version) {
   return ToWeightsProto(net.layout(), net.params(), version);
 }
 
-// Copies msg's parameters into params [layout.size()]. Returns msg.version().
+// Copies msg's parameters into params [layout.size()], from fp32 `parameters` or from
+// `parameters_fp16` (the shipped form, deploy/half-weights.py); a message with both, or with a
+// byte count that is not a whole number of fp16 values, is a LayoutError. Returns msg.version().
 uint64_t LoadWeightsProto(const PolicyWeights& msg, const ParamLayout& layout, float* params);
 inline uint64_t LoadWeightsProto(const PolicyWeights& msg, PolicyNet* net) {
   return LoadWeightsProto(msg, net->layout(), net->params());

@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "common/error.h"
@@ -92,6 +95,66 @@ TEST(WeightsIoTest, CorruptMessagesAreRejectedWithoutTouchingTheWeights) {
   PolicyWeights renamed = ToWeightsProto(a, 1);
   renamed.mutable_layout(0)->set_name("depth.conv0.weight");  // hash still claims the right layout
   EXPECT_NE(ErrorOf(renamed, &b).find("does not match"), std::string::npos);
+  EXPECT_EQ(b.params()[0], 123.0f);
+}
+
+// The shipped form: deploy/half-weights.py rounds every parameter to fp16 (nearest, ties to
+// even, as Eigen::half does), halves the file, and the one loader reads it back.
+TEST(WeightsIoTest, Fp16WeightsFromTheShippingScriptLoadAsTheRoundedValues) {
+  const testing::TempDir tmp;
+  PolicyNet a(Small());
+  float* p = a.params();
+  // Ties between fp16 neighbours (1 + 2^-11 rounds down to even, 1 + 3 * 2^-11 up), an fp16
+  // subnormal, the largest fp16, zero of both signs; the rest stays the initialisation.
+  const float special[] = {1.0f + std::ldexp(1.0f, -11), 1.0f + 3 * std::ldexp(1.0f, -11), 3e-7f, -65504.0f, 0.0f,
+                           -0.0f, 1e-9f, 0.1f};
+  std::copy(std::begin(special), std::end(special), p);
+  const std::string in = tmp.path() + "/w.pb", out = tmp.path() + "/w16.pb";
+  SaveWeightsFile(in, ToWeightsProto(a, 9));
+  const std::string script = std::string(QS_SOURCE_DIR) + "/deploy/half-weights.py";
+  ASSERT_EQ(std::system(("python3 " + script + " " + in + " " + out + " > /dev/null").c_str()), 0);
+  EXPECT_LT(std::filesystem::file_size(out), 0.6 * std::filesystem::file_size(in));
+  PolicyNet b(Small());
+  EXPECT_EQ(LoadWeightsProto(LoadWeightsFile(out), &b), 9u);
+  int changed = 0;
+  for (int64_t i = 0; i < a.num_params(); ++i) {
+    const float want = static_cast<float>(Eigen::half(p[i]));
+    ASSERT_EQ(b.params()[i], want) << "parameter " << i << " = " << p[i];
+    ASSERT_EQ(std::signbit(b.params()[i]), std::signbit(want)) << "parameter " << i;
+    changed += b.params()[i] != p[i];
+  }
+  EXPECT_EQ(b.params()[0], 1.0f);
+  EXPECT_EQ(b.params()[1], 1.0f + std::ldexp(1.0f, -9));
+  EXPECT_GT(changed, a.num_params() / 2) << "nothing was rounded";
+  // Beyond fp16's range: an error naming the parameter, and no output file.
+  p[5] = 70000.0f;
+  SaveWeightsFile(in, ToWeightsProto(a, 9));
+  const std::string big = tmp.path() + "/big.pb";
+  EXPECT_NE(std::system(("python3 " + script + " " + in + " " + big + " 2> /dev/null").c_str()), 0);
+  EXPECT_FALSE(std::filesystem::exists(big));
+}
+
+TEST(WeightsIoTest, Fp16MessagesWithBothFormsOrOddBytesAreRejected) {
+  PolicyNet a(Small()), b(Small());
+  b.params()[0] = 123.0f;
+  PolicyWeights both = ToWeightsProto(a, 1);
+  both.set_parameters_fp16(std::string(2 * static_cast<size_t>(a.num_params()), '\0'));
+  EXPECT_NE(ErrorOf(both, &b).find("both"), std::string::npos);
+  PolicyWeights odd = ToWeightsProto(a, 1);
+  odd.clear_parameters();
+  odd.set_parameters_fp16(std::string(2 * static_cast<size_t>(a.num_params()) - 1, '\0'));
+  EXPECT_NE(ErrorOf(odd, &b).find("whole number"), std::string::npos);
+  PolicyWeights short16 = ToWeightsProto(a, 1);
+  short16.clear_parameters();
+  short16.set_parameters_fp16(std::string(2 * static_cast<size_t>(a.num_params()) - 2, '\0'));
+  EXPECT_NE(ErrorOf(short16, &b).find("fp16 values"), std::string::npos);
+  PolicyWeights inf16 = ToWeightsProto(a, 1);
+  inf16.clear_parameters();
+  std::string bytes(2 * static_cast<size_t>(a.num_params()), '\0');
+  bytes[6] = '\x00';
+  bytes[7] = '\x7c';  // parameter 3 = +inf (0x7c00)
+  inf16.set_parameters_fp16(bytes);
+  EXPECT_NE(ErrorOf(inf16, &b).find("not finite"), std::string::npos);
   EXPECT_EQ(b.params()[0], 123.0f);
 }
 
