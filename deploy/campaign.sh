@@ -166,6 +166,9 @@ for preset in "${presets[@]}"; do
       --name "$name-$blabel-$mode" --out "$dest/eval" "${flags[@]}" || rc=$?
     (( stopping )) && { echo "campaign: stopped while evaluating $name; run the same command to go on"; exit 130; }
     (( rc == 0 )) || { echo "campaign: qs-eval failed for $name ($mode, exit $rc)" >&2; exit 1; }
+    # The first episode's picture stays; its video (2-7 MB) would make every row of a study
+    # weigh down the repository.
+    rm -f "$dest/eval/$name-$blabel-$mode-$scenario/episode.mp4"
   done
   bytes=$(stat -c %s "$dest/weights.pb")
   if (( bytes > keep_mb * 1048576 )); then
