@@ -10,40 +10,7 @@ not a checkpoint.
 """
 import sys
 
-
-def varint(buf, i):
-    shift = value = 0
-    while True:
-        if i >= len(buf):
-            raise ValueError("truncated varint")
-        b = buf[i]
-        i += 1
-        value |= (b & 0x7F) << shift
-        if b < 0x80:
-            return value, i
-        shift += 7
-
-
-def fields(buf):
-    """(field number, wire type, value or bytes) of each top-level field."""
-    i = 0
-    while i < len(buf):
-        key, i = varint(buf, i)
-        number, wire = key >> 3, key & 7
-        if wire == 0:
-            value, i = varint(buf, i)
-        elif wire == 1:
-            value, i = buf[i:i + 8], i + 8
-        elif wire == 2:
-            n, i = varint(buf, i)
-            value, i = buf[i:i + n], i + n
-        elif wire == 5:
-            value, i = buf[i:i + 4], i + 4
-        else:
-            raise ValueError(f"wire type {wire} at byte {i}")
-        if i > len(buf):
-            raise ValueError("truncated field")
-        yield number, wire, value
+from protowire import fields
 
 
 def main():
@@ -53,7 +20,7 @@ def main():
     data = open(src, "rb").read()
     weights, info = None, {}
     try:
-        for number, wire, value in fields(data):
+        for number, wire, value, _ in fields(data):
             if number == 1 and wire == 2:
                 weights = value
             elif number in (3, 4, 5) and wire == 0:

@@ -16,56 +16,7 @@ import os
 import struct
 import sys
 
-
-def varint(buf, i):
-    shift = value = 0
-    while True:
-        if i >= len(buf):
-            raise ValueError("truncated varint")
-        b = buf[i]
-        i += 1
-        value |= (b & 0x7F) << shift
-        if b < 0x80:
-            return value, i
-        shift += 7
-
-
-def encode_varint(v):
-    out = bytearray()
-    while True:
-        b = v & 0x7F
-        v >>= 7
-        if v:
-            out.append(b | 0x80)
-        else:
-            out.append(b)
-            return bytes(out)
-
-
-def fields(buf):
-    """(field number, wire type, raw bytes of the whole field) of each top-level field."""
-    i = 0
-    while i < len(buf):
-        start = i
-        key, i = varint(buf, i)
-        number, wire = key >> 3, key & 7
-        if wire == 0:
-            _, i = varint(buf, i)
-            payload = None
-        elif wire == 1:
-            i += 8
-            payload = None
-        elif wire == 2:
-            n, i = varint(buf, i)
-            payload, i = buf[i:i + n], i + n
-        elif wire == 5:
-            i += 4
-            payload = None
-        else:
-            raise ValueError(f"wire type {wire} at byte {start}")
-        if i > len(buf):
-            raise ValueError("truncated field")
-        yield number, wire, buf[start:i], payload
+from protowire import encode_varint, fields
 
 
 def main():
@@ -75,7 +26,7 @@ def main():
     data = open(src, "rb").read()
     kept, values, has_layout = [], None, False
     try:
-        for number, wire, raw, payload in fields(data):
+        for number, wire, payload, raw in fields(data):
             if number == 4:
                 if wire != 2 or len(payload) % 4:
                     raise ValueError("parameters are not packed fp32 values")

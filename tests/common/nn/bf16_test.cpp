@@ -51,6 +51,17 @@ std::vector<float> Random(int64_t n, Rng& rng, double lo = -1, double hi = 1) {
   for (auto& x : v) x = static_cast<float>(rng.Uniform(lo, hi));
   return v;
 }
+// Appends `pairs` pairs of floats: one of any bit pattern (NaNs, infinities, subnormals
+// included) and one uniform in [-range, range].
+void AppendRandomFloats(std::vector<float>* x, int pairs, double range, Rng& rng) {
+  for (int i = 0; i < pairs; ++i) {
+    const uint32_t bits = static_cast<uint32_t>(rng.Below(uint64_t{1} << 32));
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    x->push_back(f);
+    x->push_back(static_cast<float>(rng.Uniform(-range, range)));
+  }
+}
 std::vector<float> Abs(std::vector<float> v) {
   for (auto& x : v) x = std::abs(x);
   return v;
@@ -82,13 +93,7 @@ TEST(Bf16Test, RoundingIsNearestEvenWithSpecialValues) {
                           std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::max(),
                           std::numeric_limits<float>::denorm_min(), -1e-40f, std::numeric_limits<float>::min(),
                           3.4e38f /* above the largest bf16's midpoint: rounds up to infinity */};
-  for (int i = 0; i < 5000; ++i) {
-    uint32_t bits = static_cast<uint32_t>(rng.Below(uint64_t{1} << 32));
-    float f;
-    std::memcpy(&f, &bits, sizeof f);
-    x.push_back(f);
-    x.push_back(static_cast<float>(rng.Uniform(-10, 10)));
-  }
+  AppendRandomFloats(&x, 5000, 10, rng);
   std::vector<uint16_t> y(x.size());
   RoundToBf16(x.data(), static_cast<int64_t>(x.size()), y.data());  // vector body, scalar tail
   for (size_t i = 0; i < x.size(); ++i) {
@@ -262,13 +267,7 @@ TEST(Bf16Test, ReluOnBf16ActivationsCommutesWithTheRounding) {
   std::vector<float> x = {0.0f, -0.0f, 1.0f, -1.0f, inf, -inf, std::numeric_limits<float>::quiet_NaN(),
                           -std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::min(),
                           -std::numeric_limits<float>::min(), std::numeric_limits<float>::denorm_min()};
-  for (int i = 0; i < 3000; ++i) {
-    uint32_t bits = static_cast<uint32_t>(rng.Below(uint64_t{1} << 32));
-    float f;
-    std::memcpy(&f, &bits, sizeof f);
-    x.push_back(f);
-    x.push_back(static_cast<float>(rng.Uniform(-2, 2)));
-  }
+  AppendRandomFloats(&x, 3000, 2, rng);
   const int64_t n = static_cast<int64_t>(x.size());
   std::vector<Bf16> stored(x.size());
   RoundToBf16(x.data(), n, reinterpret_cast<uint16_t*>(stored.data()));
