@@ -68,20 +68,23 @@ uint64_t LoadWeightsProto(const PolicyWeights& msg, const ParamLayout& layout, f
   if (n != layout.size())
     throw LayoutError("weights hold " + std::to_string(n) + (fp16 ? " fp16" : "") + " values, the layout needs " +
                       std::to_string(layout.size()));
-  std::vector<float> values(static_cast<size_t>(n));
+  // fp32 values are read where they lie; fp16 ones are decoded once, into a scratch buffer, so
+  // that nothing reaches params before every value was checked.
+  std::vector<float> decoded;
+  const float* values = msg.parameters().data();
   if (fp16) {
+    decoded.resize(static_cast<size_t>(n));
     const auto* bytes = reinterpret_cast<const unsigned char*>(msg.parameters_fp16().data());
     for (int64_t i = 0; i < n; ++i) {
       const auto bits = static_cast<uint16_t>(bytes[2 * i] | (bytes[2 * i + 1] << 8));  // little-endian
-      values[static_cast<size_t>(i)] = static_cast<float>(Eigen::half(Eigen::half_impl::raw_uint16_to_half(bits)));
+      decoded[static_cast<size_t>(i)] = static_cast<float>(Eigen::half(Eigen::half_impl::raw_uint16_to_half(bits)));
     }
-  } else {
-    std::copy(msg.parameters().begin(), msg.parameters().end(), values.begin());
+    values = decoded.data();
   }
   for (int64_t i = 0; i < n; ++i)
-    if (!std::isfinite(values[static_cast<size_t>(i)]))
+    if (!std::isfinite(values[i]))
       throw LayoutError("weights value " + std::to_string(i) + " (in " + layout.TensorAt(i).name + ") is not finite");
-  std::copy(values.begin(), values.end(), params);
+  std::copy(values, values + n, params);
   return msg.version();
 }
 
