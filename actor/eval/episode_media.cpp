@@ -28,8 +28,7 @@ void EpisodeMedia::OnReset(const SearchEnv& env) {
   step_ = 0;
   if (!o_.video_mp4.empty()) {
     const cv::Mat first = VideoFrame(env, poses_, "t = 0");
-    if (!video_.open(o_.video_mp4, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), o_.fps, first.size()))
-      throw IoError("cannot open video " + o_.video_mp4 + " for writing (OpenCV VideoWriter, mp4v)");
+    OpenMp4(&video_, o_.video_mp4, o_.fps, first.size());
     video_.write(first);
   }
   Snapshot(env);

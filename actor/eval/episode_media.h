@@ -1,7 +1,7 @@
 // Pictures of one evaluation episode: the trajectory figure of the thesis's Fig. 5.1 (top-down
-// entropy map with the path so far, light to dark, at several times) and an MP4 video (OpenCV
-// VideoWriter, mp4v) with depth, the local and global egocentric maps and the top-down view
-// side by side, one frame per step.
+// entropy map with the path so far, light to dark, at several times) and an MP4 video (OpenMp4
+// in actor/tools/draw.h: H.264, or mp4v where OpenCV lacks it) with depth, the local and global
+// egocentric maps and the top-down view side by side, one frame per step.
 #pragma once
 
 #include <memory>

@@ -156,4 +156,16 @@ void WritePng(const std::string& path, const cv::Mat& image) {
   if (!ok) throw IoError("cannot write " + path);
 }
 
+void OpenMp4(cv::VideoWriter* video, const std::string& path, double fps, cv::Size frame_size) {
+  for (const char* fourcc : {"avc1", "mp4v"}) {
+    try {
+      if (video->open(path, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]), fps, frame_size))
+        return;
+    } catch (const cv::Exception&) {
+      // An encoder this build lacks: try the next.
+    }
+  }
+  throw IoError("cannot open video " + path + " for writing (OpenCV VideoWriter, neither avc1 nor mp4v)");
+}
+
 }  // namespace qs

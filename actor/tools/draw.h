@@ -4,6 +4,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <string>
 #include <vector>
@@ -39,5 +40,10 @@ cv::Mat FitSquare(const cv::Mat& image, int size);
 
 // Writes a PNG, creating parent folders; IoError naming the path if it cannot be written.
 void WritePng(const std::string& path, const cv::Mat& image);
+
+// Opens *video for an MP4 of frames of frame_size: H.264 (avc1, FFmpeg's libx264; about a fifth
+// of mp4v's size for our frames) where this OpenCV has it, else MPEG-4 part 2 (mp4v). IoError
+// naming the path if neither opens. The one way qs-eval and qs-replay start a video.
+void OpenMp4(cv::VideoWriter* video, const std::string& path, double fps, cv::Size frame_size);
 
 }  // namespace qs

@@ -198,9 +198,7 @@ RenderResult RenderEpisode(const RenderOptions& opt) {
     std::snprintf(caption, sizeof caption, "episode %s  t = %d  %s  reward %.3f", Describe(want).c_str(), t,
                   std::string(ActionName(st.action)).c_str(), st.reward);
     const cv::Mat frame = Caption(row, caption);
-    if (!video.isOpened() &&
-        !video.open(opt.out, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), opt.fps, frame.size()))
-      throw IoError("cannot open video " + opt.out + " for writing (OpenCV VideoWriter, mp4v)");
+    if (!video.isOpened()) OpenMp4(&video, opt.out, opt.fps, frame.size());
     video.write(frame);
     ++result.frames;
   }

@@ -24,7 +24,7 @@ EpisodeRef ParseEpisodeRef(const std::string& text);
 struct RenderOptions {
   std::vector<std::string> files;
   EpisodeRef episode;
-  std::string out;   // .mp4 (OpenCV VideoWriter, mp4v, as qs-eval's videos)
+  std::string out;   // .mp4 (OpenMp4: H.264 where OpenCV has it, as qs-eval's videos)
   double fps = 10;
 };
 

@@ -68,3 +68,10 @@ add_test(NAME Campaign.TrainsEvaluatesAndGoesOnFromItsResultsFolder
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/campaign_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:qs-train>)
 set_tests_properties(Campaign.TrainsEvaluatesAndGoesOnFromItsResultsFolder PROPERTIES LABELS integration TIMEOUT 400)
+
+# deploy/ablation-tables.py on a small study of real greedy and random evaluations: Tables 5.2-5.5
+# beside the thesis's, the findings as their tests say, and the errors of an incomplete study.
+add_test(NAME AblationTables.WritesTheThesisTablesAndChecksItsFindings
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/ablation_tables_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:qs-eval>)
+set_tests_properties(AblationTables.WritesTheThesisTablesAndChecksItsFindings PROPERTIES LABELS integration TIMEOUT 240)

@@ -1,6 +1,7 @@
 // The evaluation runner end to end on short budgets: full budget despite success, success step
 // and return semantics, seeds, independence from the thread count, and Evaluate's files.
 #include <gtest/gtest.h>
+#include <opencv2/videoio.hpp>
 
 #include <filesystem>
 
@@ -155,7 +156,15 @@ TEST(Evaluate, WritesEveryFileIntoACommittedFolder) {
   if (r.warnings.empty()) {
     EXPECT_TRUE(fs::exists(out / "random-multi-room" / "curves_entropy.png"));
   }
-  EXPECT_GT(fs::file_size(out / "random-multi-room" / "episode.mp4"), 1000u);
+  // The video reads back: H.264 (OpenMp4's first choice; libx264 comes with Debian's FFmpeg),
+  // one frame per step of the full budget and the start.
+  cv::VideoCapture video((out / "random-multi-room" / "episode.mp4").string());
+  ASSERT_TRUE(video.isOpened());
+  const int fourcc = static_cast<int>(video.get(cv::CAP_PROP_FOURCC));
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(&fourcc), 4), "avc1");
+  int frames = 0;
+  for (cv::Mat frame; video.read(frame);) ++frames;
+  EXPECT_EQ(frames, 16 + 1);
   EXPECT_EQ(ReadEpisodesCsv((out / "random-multi-room" / "episodes.csv").string()).size(), 3u);
   // Only the committed folder is left: no staging folders.
   int entries = 0;

@@ -1,0 +1,239 @@
+#!/usr/bin/env python3
+"""Writes the ablation study's tables (the thesis's Tables 5.2-5.5 layout, the thesis beside ours)
+and checks its three qualitative findings, each with a one-sided test, from a campaign's results.
+
+  deploy/ablation-tables.py [--study models/ablations] [--bin build/release/bin] [--out FILE]
+
+The study folder is what deploy/campaign.sh wrote: <row>/eval/<row>-<budget>-<mode>-multi-room/
+(qs-eval's summary.json and episodes.csv) for each row, and compare-<mode>/tests.csv (every row
+against the full policy). Rows are named as the presets in deploy/configs/ablations/. The
+findings' tests that are not against the full policy (depth against each other ablation; the full
+policy's invalid actions against each entropy-map ablation's) are run with `qs-eval compare`, the
+one implementation of the tests, into a temporary folder. Writes FILE (default
+<study>/README.md) whole, and prints where. The thesis's figures are read from this repository's
+docs/reference/. Standard library only.
+"""
+import argparse
+import csv
+import glob
+import json
+import math
+import os
+import subprocess
+import tempfile
+
+THESIS = "docs/reference/thesis_results.csv"
+THESIS_TESTS = "docs/reference/thesis_ablation_tests.csv"
+MODES = ("sampled", "argmax")
+# Preset name -> (thesis method name, row label); Table 5.2 is the observation rows, 5.4 the reward rows.
+ROWS = {
+    "full": ("rl", "full policy"),
+    "no-local-map": ("ablate-local-map", "local entropy map removed"),
+    "no-entropy-maps": ("ablate-entropy-maps", "both entropy maps removed"),
+    "no-depth": ("ablate-depth", "depth image removed"),
+    "no-action-vector": ("ablate-action-vector", "action vector removed"),
+    "no-time-penalty": ("ablate-time-penalty", "time penalty removed"),
+    "no-collision-penalty": ("ablate-collision-penalty", "collision penalty removed"),
+}
+OBSERVATION = ["full", "no-local-map", "no-entropy-maps", "no-depth", "no-action-vector"]
+REWARD = ["full", "no-time-penalty", "no-collision-penalty"]
+ENTROPY_MAP_ROWS = ["no-local-map", "no-entropy-maps"]
+ALPHA = 0.05
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.reader(line for line in f if not line.startswith("#")))
+
+
+def eval_dir(study, row, mode):
+    hits = sorted(glob.glob(os.path.join(study, row, "eval", f"{row}-*-{mode}-multi-room")))
+    return hits[0] if hits else None
+
+
+def p_text(p):
+    if math.isnan(p):
+        return "n/a"  # a test without data: no successes to compare steps of
+    text = f"{p:.3g}" if p >= 1e-3 else f"{p:.2e}"
+    return f"**{text}**" if p >= ALPHA else text  # bold: not significant, as the thesis marks them
+
+
+def mean_std(d, digits):
+    if not d or d.get("n", 0) == 0:
+        return "—"
+    if d["n"] == 1:
+        return f"{d['mean']:.{digits}f} (1 success)"
+    return f"{d['mean']:.{digits}f} ± {d['std']:.{digits}f}"
+
+
+class Compare:
+    """One-sided tests through `qs-eval compare REF OTHER`: H1 is that OTHER is worse than REF."""
+
+    def __init__(self, binary, tmp):
+        self.binary, self.tmp, self.n = binary, tmp, 0
+
+    def worse(self, ref_dir, other_dir):
+        self.n += 1
+        out = os.path.join(self.tmp, str(self.n))
+        subprocess.run([self.binary, "compare", ref_dir, other_dir, "--out", out, "--no-plots"], check=True,
+                       stdout=subprocess.DEVNULL)
+        rows = read_csv(os.path.join(out, "tests.csv"))
+        header, values = rows[0], rows[1]
+        return {k: float(v) for k, v in zip(header, values) if k.endswith("_p")}
+
+
+def metrics_table(summaries, thesis, rows):
+    lines = ["| row | mode | success t=256 / t=512 | steps to success | residual H_μ | invalid actions | "
+             "thesis (10 M) t=256 / t=512 | thesis steps | thesis residual | thesis invalid |",
+             "|---|---|---|---:|---:|---:|---|---:|---:|---:|"]
+    for mode in MODES:
+        for row in rows:
+            s = summaries.get((row, mode))
+            t = thesis[ROWS[row][0]]
+            ours = ("not trained yet | | | |" if s is None else
+                    f"{s['success_rate_mid']:.2f} / {s['success_rate_end']:.2f} | {mean_std(s['steps_to_success'], 1)} | "
+                    f"{mean_std(s['residual_entropy'], 4)} | {mean_std(s['invalid_actions'], 1)} |")
+            theirs = (f"{t[3]} / {t[4]} | {t[5]} ± {t[6]} | {t[7]} ± {t[8]} | {t[9]} ± {t[10]} |" if mode == "sampled"
+                      else "| | | |")
+            lines.append(f"| {ROWS[row][1]} | {mode} | {ours} {theirs}")
+    return "\n".join(lines)
+
+
+def tests_table(tests, thesis_tests, rows):
+    lines = ["| row | mode | success p (binomial) | steps to success p (MWU) | residual H_μ p (MWU) | "
+             "invalid actions p (MWU) | thesis: success, steps, residual, invalid |",
+             "|---|---|---:|---:|---:|---:|---|"]
+    for mode in MODES:
+        for row in rows[1:]:
+            p = tests.get((row, mode))
+            t = thesis_tests[ROWS[row][0]]
+            theirs = ", ".join(p_text(float(v)) for v in t[2:6]) if mode == "sampled" else ""
+            ours = ("not trained yet | | | |" if p is None else
+                    " | ".join(p_text(p[k]) for k in ("success_p", "steps_to_success_p", "residual_entropy_p",
+                                                       "invalid_actions_p")) + " |")
+            lines.append(f"| {ROWS[row][1]} | {mode} | {ours} {theirs} |")
+    return "\n".join(lines)
+
+
+def findings(summaries, tests, dirs, compare, mode):
+    """The thesis's three qualitative findings at this budget, each as (finding, holds, evidence)."""
+    have = [r for r in ROWS if r != "full" and (r, mode) in summaries]
+    out = []
+    # 1. The depth ablation is the worst on success and residual entropy: depth is tested against
+    #    every other ablation (H1: depth worse), on both columns.
+    if "no-depth" in have:
+        parts, holds = [], True
+        for other in have:
+            if other == "no-depth":
+                continue
+            p = compare.worse(dirs[(other, mode)], dirs[("no-depth", mode)])
+            ok = p["success_p"] < ALPHA and p["residual_entropy_p"] < ALPHA
+            holds = holds and ok
+            parts.append(f"against {other}: success p = {p_text(p['success_p'])}, "
+                         f"residual p = {p_text(p['residual_entropy_p'])}")
+        out.append(("the depth ablation is the worst on success and on residual entropy", holds, "; ".join(parts)))
+    # 2. Every ablation needs more steps to success than the full policy (MWU, p < 0.05).
+    parts, holds = [], True
+    for row in have:
+        p = tests[(row, mode)]["steps_to_success_p"]
+        holds = holds and p < ALPHA  # False for nan: without successes there is no evidence
+        n = summaries[(row, mode)]["steps_to_success"]
+        steps = (f"{n['mean']:.1f} steps, {n['n']} success{'es' if n['n'] != 1 else ''}" if n["n"] else "no successes")
+        parts.append(f"{row}: p = {p_text(p)} ({steps})")
+    out.append(("every ablation needs more steps to success than the full policy", holds, "; ".join(parts)))
+    # 3. The entropy-map ablations take fewer invalid actions than the full policy: H1 is that the
+    #    full policy takes more, so the full policy is the "worse" one in the test.
+    parts, holds = [], True
+    for row in [r for r in ENTROPY_MAP_ROWS if r in have]:
+        p = compare.worse(dirs[(row, mode)], dirs[("full", mode)])["invalid_actions_p"]
+        holds = holds and p < ALPHA
+        parts.append(f"{row}: {summaries[(row, mode)]['invalid_actions']['mean']:.1f} against "
+                     f"{summaries[('full', mode)]['invalid_actions']['mean']:.1f}, p = {p_text(p)}")
+    if parts:
+        out.append(("the entropy-map ablations take fewer invalid actions than the full policy", holds,
+                    "; ".join(parts)))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--study", default="models/ablations")
+    ap.add_argument("--bin", default="build/release/bin")
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args()
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the repository: the thesis's figures
+    out = a.out or os.path.join(a.study, "README.md")
+    thesis = {r[2]: r for r in read_csv(os.path.join(root, THESIS)) if r[0] in ("5.2", "5.4")}
+    thesis_tests = {r[1]: r for r in read_csv(os.path.join(root, THESIS_TESTS))}
+
+    summaries, dirs, tests = {}, {}, {}
+    for mode in MODES:
+        for row in ROWS:
+            d = eval_dir(a.study, row, mode)
+            if d:
+                dirs[(row, mode)] = d
+                summaries[(row, mode)] = json.load(open(os.path.join(d, "summary.json")))
+        path = os.path.join(a.study, f"compare-{mode}", "tests.csv")
+        if os.path.exists(path):
+            rows = read_csv(path)
+            for r in rows[1:]:
+                rec = dict(zip(rows[0], r))
+                row = next((n for n in ROWS if (n, mode) in summaries and summaries[(n, mode)]["method"] == rec["method"]), None)
+                if row:
+                    tests[(row, mode)] = {k: float(v) for k, v in rec.items() if k.endswith("_p")}
+    if ("full", "sampled") not in summaries:
+        raise SystemExit(f"ablation-tables: {a.study}/full/eval has no sampled multi-room evaluation")
+    for key in summaries:
+        if key[0] != "full" and key not in tests:
+            raise SystemExit(f"ablation-tables: {a.study}/compare-{key[1]}/tests.csv has no row for {key[0]}; "
+                             "run the campaign again to redo the comparison")
+
+    # eval/<row>-<budget>-<mode>-multi-room: the budget label the campaign gave (e.g. 1M)
+    budget = os.path.basename(dirs[("full", "sampled")])[len("full-"):-len("-sampled-multi-room")]
+    text = [
+        "# The ablation study at a matched budget (generated)",
+        "",
+        "Written by `deploy/ablation-tables.py` from this folder's evaluations; do not edit by hand.",
+        f"Every row was trained for the same budget ({budget} env steps) on multi-room and evaluated on "
+        "the 200 evaluation worlds (seeds 1–200, 512 steps); the thesis's rows are its 10 M-step policies. "
+        "Tests are one-sided (H1: the ablation is worse than the full policy); **bold**: not significant at 0.05. "
+        "The sampled policy is the headline (docs/results.md says why); the thesis's figures are beside it.",
+        "",
+        "## Observation ablations (Table 5.2)",
+        "",
+        metrics_table(summaries, thesis, OBSERVATION),
+        "",
+        "## Their tests against the full policy (Table 5.3)",
+        "",
+        tests_table(tests, thesis_tests, OBSERVATION),
+        "",
+        "## Reward ablations (Table 5.4)",
+        "",
+        metrics_table(summaries, thesis, REWARD),
+        "",
+        "## Their tests against the full policy (Table 5.5)",
+        "",
+        tests_table(tests, thesis_tests, REWARD),
+        "",
+        "## The thesis's findings at this budget",
+        "",
+        "| mode | finding | holds | evidence (one-sided tests) |",
+        "|---|---|---|---|",
+    ]
+    with tempfile.TemporaryDirectory() as tmp:
+        compare = Compare(os.path.join(a.bin, "qs-eval"), tmp)
+        for mode in MODES:
+            if ("full", mode) not in summaries:
+                continue
+            for finding, holds, evidence in findings(summaries, tests, dirs, compare, mode):
+                text.append(f"| {mode} | {finding} | {'yes' if holds else '**no**'} | {evidence} |")
+    missing = [r for r in ROWS if (r, "sampled") not in summaries]
+    if missing:
+        text += ["", "Rows not trained yet: " + ", ".join(missing) + "."]
+    with open(out, "w") as f:
+        f.write("\n".join(text) + "\n")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()
