@@ -1,7 +1,7 @@
 # qs_actor: worlds, simulation, belief, the SearchEnv, baselines and the actor service.
 add_library(qs_actor STATIC)
 target_include_directories(qs_actor PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(qs_actor PUBLIC qs_common embree opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+target_link_libraries(qs_actor PUBLIC qs_common embree opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio ZLIB::ZLIB)
 add_subdirectory(world)
 add_subdirectory(sim)
 add_subdirectory(belief)

@@ -12,6 +12,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libprotobuf-dev protobuf-compiler
   libopencv-dev libspdlog-dev libzstd-dev
+  zlib1g-dev   # gzipped episode records in shipped policy folders (actor/eval/results_io.h)
   libdnnl-dev   # oneDNN: the bf16 matrix products (network.precision, common/nn/bf16_gemm.h)
   libonnx-dev   # qs-export: ONNX protobuf classes, checker and shape inference (deploy/export)
   libssl-dev openssl   # DDS Security: keystore checks (common/transport/keystore.h), qs-keys

@@ -48,7 +48,7 @@ MethodResult LoadMethodResult(const std::string& dir) {
   MethodResult m;
   m.dir = dir;
   m.id = ReadSummaryIdentity(dir + "/summary.json");
-  m.records = ReadEpisodesCsv(dir + "/episodes.csv");
+  m.records = ReadEpisodesCsv(EpisodesCsvIn(dir));
   m.summary = Summarize(m.id.method, m.id.scenario, m.id.beta, m.records);
   return m;
 }

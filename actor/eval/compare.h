@@ -29,7 +29,7 @@ struct MethodResult {
   EvalSummary summary;
 };
 
-// Reads dir/summary.json and dir/episodes.csv; IoError naming the file on any problem.
+// Reads dir/summary.json and dir/episodes.csv (or .csv.gz: EpisodesCsvIn); IoError naming the file on any problem.
 MethodResult LoadMethodResult(const std::string& dir);
 
 struct TestRow {

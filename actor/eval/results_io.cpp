@@ -3,6 +3,7 @@
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <cmath>
@@ -108,8 +109,38 @@ void WriteEpisodesCsv(const std::string& path, const std::vector<EpisodeRecord>&
   WriteTextFile(path, s);
 }
 
+namespace {
+
+// The whole of a gzip file, decompressed; IoError naming it if it is missing, not gzip, damaged
+// or cut short (gzclose_r reports a stream that ended early).
+std::string ReadGzipFile(const std::string& path) {
+  gzFile gz = gzopen(path.c_str(), "rb");
+  if (gz == nullptr) throw IoError("cannot read " + path);
+  const bool plain = gzdirect(gz) == 1;  // peeks at the header: 1 for a file that is not gzip
+  std::string text;
+  char buf[1 << 16];
+  int n = 0;
+  while (!plain && (n = gzread(gz, buf, sizeof buf)) > 0) text.append(buf, static_cast<size_t>(n));
+  int code = Z_OK;
+  const std::string why = n < 0 ? gzerror(gz, &code) : "";
+  const int closed = gzclose_r(gz);
+  if (plain) throw IoError(path + ": not a gzip file");
+  if (n < 0 || closed != Z_OK) throw IoError(path + ": damaged or truncated gzip stream" + (why.empty() ? "" : " (" + why + ")"));
+  return text;
+}
+
+}  // namespace
+
+std::string EpisodesCsvIn(const std::string& dir) {
+  const std::string plain = dir + "/episodes.csv";
+  if (fs::exists(plain)) return plain;
+  if (fs::exists(plain + ".gz")) return plain + ".gz";
+  throw IoError("cannot read " + plain + " (nor " + plain + ".gz)");
+}
+
 std::vector<EpisodeRecord> ReadEpisodesCsv(const std::string& path) {
-  std::istringstream in(ReadTextFile(path));
+  const bool gz = path.size() > 3 && path.compare(path.size() - 3, 3, ".gz") == 0;
+  std::istringstream in(gz ? ReadGzipFile(path) : ReadTextFile(path));
   std::string line;
   if (!std::getline(in, line)) throw IoError(path + ": empty file, expected the episodes.csv header");
   const std::vector<std::string> header = SplitCsv(line);

@@ -21,8 +21,14 @@ void WriteCurvesCsv(const std::string& path, const EvalSummary& summary);
 void WriteSummaryJson(const std::string& path, const EvalSummary& summary, const std::string& extra_json_fields = "");
 
 // IoError naming the file (and line) if it cannot be read, has another layout (header), a
-// malformed or truncated row, or rows of different budgets.
+// malformed or truncated row, or rows of different budgets. A path ending in .gz is read through
+// zlib: shipped policy folders keep their episodes gzipped (docs/evaluation.md), a quarter of the
+// size; a damaged or truncated gzip stream is an IoError too.
 std::vector<EpisodeRecord> ReadEpisodesCsv(const std::string& path);
+
+// dir/episodes.csv, or dir/episodes.csv.gz where only that is there (IoError naming both if
+// neither is).
+std::string EpisodesCsvIn(const std::string& dir);
 
 struct SummaryIdentity {
   std::string method, scenario;

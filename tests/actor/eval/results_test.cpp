@@ -1,6 +1,7 @@
 // Result files and tables: statistics of a summary, CSV and JSON round trips, malformed files,
 // the Table 5.1 markdown layout, the staged output folder, and the comparison's tests.
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <filesystem>
@@ -102,6 +103,55 @@ TEST(EpisodesCsv, RejectsTruncatedAndForeignFiles) {
   EXPECT_THROW(ReadEpisodesCsv(dir + "/missing.csv"), IoError);
   WriteTextFile(dir + "/headeronly.csv", text.substr(0, text.find('\n') + 1));
   EXPECT_THROW(ReadEpisodesCsv(dir + "/headeronly.csv"), IoError);
+}
+
+// Shipped policy folders keep episodes.csv gzipped (gzip -9): read the same records back, and a
+// cut or foreign .gz is an error naming the file.
+TEST(EpisodesCsv, ReadsGzippedRecordsAndRejectsDamagedOnes) {
+  const testing::TempDir tmp;
+  const std::string dir = tmp.path();
+  WriteEpisodesCsv(dir + "/episodes.csv", {Record(1, 16, 0.03, 12, 1), Record(2, 16, 0.4, -1, 0)});
+  const std::string text = ReadTextFile(dir + "/episodes.csv");
+  const auto write_gz = [&](const std::string& path, const std::string& bytes) {
+    gzFile gz = gzopen(path.c_str(), "wb9");
+    ASSERT_NE(gz, nullptr);
+    ASSERT_EQ(gzwrite(gz, bytes.data(), static_cast<unsigned>(bytes.size())), static_cast<int>(bytes.size()));
+    ASSERT_EQ(gzclose(gz), Z_OK);
+  };
+  write_gz(dir + "/episodes.csv.gz", text);
+  EXPECT_EQ(EpisodesCsvIn(dir), dir + "/episodes.csv");  // the plain file first
+  const std::vector<EpisodeRecord> plain = ReadEpisodesCsv(dir + "/episodes.csv");
+  fs::remove(dir + "/episodes.csv");
+  ASSERT_EQ(EpisodesCsvIn(dir), dir + "/episodes.csv.gz");
+  const std::vector<EpisodeRecord> back = ReadEpisodesCsv(EpisodesCsvIn(dir));
+  ASSERT_EQ(back.size(), plain.size());
+  for (size_t i = 0; i < back.size(); ++i) {
+    EXPECT_EQ(back[i].seed, plain[i].seed);
+    EXPECT_EQ(back[i].success_step, plain[i].success_step);
+    EXPECT_EQ(back[i].h_mu, plain[i].h_mu);
+  }
+  const auto error_of = [](const std::string& path) {
+    try {
+      ReadEpisodesCsv(path);
+    } catch (const IoError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string gz = ReadTextFile(dir + "/episodes.csv.gz");
+  WriteTextFile(dir + "/cut.csv.gz", gz.substr(0, gz.size() / 2));
+  EXPECT_NE(error_of(dir + "/cut.csv.gz").find(dir + "/cut.csv.gz: damaged or truncated gzip stream"), std::string::npos)
+      << error_of(dir + "/cut.csv.gz");
+  WriteTextFile(dir + "/plain.csv.gz", text);
+  EXPECT_EQ(error_of(dir + "/plain.csv.gz"), dir + "/plain.csv.gz: not a gzip file");
+  fs::remove(dir + "/episodes.csv.gz");
+  EXPECT_EQ(error_of(dir + "/episodes.csv.gz"), "cannot read " + dir + "/episodes.csv.gz");
+  try {
+    EpisodesCsvIn(dir);
+    FAIL() << "a folder without episodes was accepted";
+  } catch (const IoError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot read " + dir + "/episodes.csv (nor " + dir + "/episodes.csv.gz)");
+  }
 }
 
 TEST(SummaryJson, IdentityReadsBack) {
