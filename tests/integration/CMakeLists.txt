@@ -75,3 +75,10 @@ add_test(NAME AblationTables.WritesTheThesisTablesAndChecksItsFindings
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/ablation_tables_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:qs-eval>)
 set_tests_properties(AblationTables.WritesTheThesisTablesAndChecksItsFindings PROPERTIES LABELS integration TIMEOUT 240)
+
+# deploy/ship-policy.sh on a tiny trained and evaluated policy folder: fp32 refused, records
+# gzipped and still read by qs-eval compare, SVGs dropped, the 16 MB limit enforced.
+add_test(NAME ShipPolicy.GzipsRecordsAndHoldsTheSizeLimit
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/ship_policy_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:qs-train>)
+set_tests_properties(ShipPolicy.GzipsRecordsAndHoldsTheSizeLimit PROPERTIES LABELS integration TIMEOUT 240)
