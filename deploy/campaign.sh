@@ -15,7 +15,7 @@
 #                      [--bin DIR] [--runs-dir DIR] PRESET.pbtxt...
 #
 # DIR/<preset>/ gets config.pbtxt, metrics.jsonl (the whole learning curve), TRAINING.md and
-# eval/<preset>-<budget>-{argmax,sampled}-<scenario>/ (qs-eval's summary.json, episodes.csv, ...);
+# eval/<preset>-<budget>-{argmax,sampled}-<scenario>/ (qs-eval's summary.json, episodes.csv.gz, ...);
 # DIR/compare-{argmax,sampled}/ get qs-eval compare of every preset against the first one
 # (compare.md: the tables and tests; the entropy and success curves of all in one figure each).
 # weights.pb stays in DIR/<preset>/ after the evaluation only if at most --keep-weights-mb
@@ -166,9 +166,11 @@ for preset in "${presets[@]}"; do
       --name "$name-$blabel-$mode" --out "$dest/eval" "${flags[@]}" || rc=$?
     (( stopping )) && { echo "campaign: stopped while evaluating $name; run the same command to go on"; exit 130; }
     (( rc == 0 )) || { echo "campaign: qs-eval failed for $name ($mode, exit $rc)" >&2; exit 1; }
-    # The first episode's picture stays; its video (2-7 MB) would make every row of a study
-    # weigh down the repository.
+    # The first episode's picture stays; its video (1-7 MB) would make every row of a study
+    # weigh down the repository. The records are gzipped (a quarter of the size; qs-eval compare
+    # reads episodes.csv.gz as it is).
     rm -f "$dest/eval/$name-$blabel-$mode-$scenario/episode.mp4"
+    gzip -9 -f "$dest/eval/$name-$blabel-$mode-$scenario/episodes.csv"
   done
   bytes=$(stat -c %s "$dest/weights.pb")
   if (( bytes > keep_mb * 1048576 )); then

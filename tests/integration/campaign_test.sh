@@ -36,6 +36,8 @@ for name in base nopenalty; do
     grep -q '"episodes": 3' "$s" || fail "$s does not hold 3 episodes"
     [ -f "$(dirname "$s")/trajectory.png" ] || fail "no trajectory picture beside $s"
     [ ! -e "$(dirname "$s")/episode.mp4" ] || fail "the campaign kept the evaluation video beside $s"
+    [ -f "$(dirname "$s")/episodes.csv.gz" ] && [ ! -e "$(dirname "$s")/episodes.csv" ] ||
+      fail "the records beside $s were not gzipped"
   done
   steps=$(tail -n 1 "$work/out/$name/metrics.jsonl" | sed -n 's/.*"env_steps": *\([0-9]*\).*/\1/p')
   [ "$steps" -ge 128 ] || fail "$name trained $steps env steps, not 128"
