@@ -3,7 +3,8 @@
 # the greedy planner stands in for the full policy and for the local-map row (the same episodes),
 # random for the depth row. The tables carry each row's summary beside the thesis's, the findings
 # come out as their tests say (depth worst: yes; more steps and fewer invalid actions for an
-# identical row: no), and a study without its full row or its comparison is refused by name.
+# identical row: no), and a study without its full row or its comparison is refused by name. The
+# failure table (deploy/failure-table.py) is checked on the same evaluations.
 #   ablation_tables_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 src=$1 bin=$2
@@ -47,6 +48,20 @@ grep -q "^| sampled | the entropy-map ablations take fewer invalid actions than 
   { cat "$readme"; fail "an identical row passes the invalid-actions finding"; }
 grep -q "Rows not trained yet: no-entropy-maps, no-action-vector, no-time-penalty, no-collision-penalty." "$readme" ||
   fail "the rows still to train are not listed"
+
+# deploy/failure-table.py on the same evaluations: greedy's failures counted from its records, and
+# random's from gzipped ones; every failed episode is in a category or in "none of these".
+gzip -9 "$study/no-depth/eval/no-depth-1M-sampled-multi-room/episodes.csv"
+python3 "$src/deploy/failure-table.py" "multi-room | greedy=$study/full/eval/full-1M-sampled-multi-room" \
+  "multi-room | random=$study/no-depth/eval/no-depth-1M-sampled-multi-room" > "$work/failures.md" ||
+  { cat "$work/failures.md"; fail "failure-table.py failed"; }
+greedy_failed=$(awk -F, 'NR > 1 && $2 == 0' "$study/full/eval/full-1M-sampled-multi-room/episodes.csv" | wc -l)
+grep -q "^| multi-room | greedy | $greedy_failed of 6 |" "$work/failures.md" || { cat "$work/failures.md"; fail "greedy's failures miscounted"; }
+random_unexplored=$(awk -F, 'NR > 1 && $6 != 0' "$study/no-depth/eval/no-depth-1M-sampled-multi-room/behaviour.csv" | wc -l)
+grep -q "^| multi-room | random | 6 of 6 | [0-9]* | [0-9]* | $random_unexplored | [0-9]* |$" "$work/failures.md" ||
+  { cat "$work/failures.md"; fail "random's failures miscounted from gzipped records"; }
+if python3 "$src/deploy/failure-table.py" "x=$work/none" > "$work/bad.log" 2>&1; then fail "a missing folder was accepted"; fi
+grep -q "$work/none/episodes.csv does not exist" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear failure-table error"; }
 
 # Bad input: a row without its comparison, and a study without the full row.
 sed -i '/no-depth-1M-sampled/d' "$study/compare-sampled/tests.csv"

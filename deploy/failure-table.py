@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""The failure analysis table (thesis §5.2) from evaluation folders: of each evaluation's failed
+episodes, how many got stuck, oscillated, left a room unexplored, or none of these (an episode may
+be in several categories). Read from qs-eval's episodes.csv (or .csv.gz) and behaviour.csv, whose
+criteria docs/evaluation.md defines; prints a markdown table.
+
+  deploy/failure-table.py LABEL=EVAL_DIR [LABEL=EVAL_DIR ...]
+
+LABEL is the row's first cells, e.g. "multi-room | multi-room, sampled". Standard library only.
+"""
+import csv
+import gzip
+import os
+import sys
+
+
+def rows(path, name):
+    plain = os.path.join(path, name)
+    if os.path.exists(plain):
+        return list(csv.DictReader(open(plain, newline="")))
+    if name == "episodes.csv" and os.path.exists(plain + ".gz"):
+        return list(csv.DictReader(gzip.open(plain + ".gz", "rt", newline="")))
+    sys.exit(f"failure-table: {plain} does not exist")
+
+
+def main():
+    if len(sys.argv) < 2 or any("=" not in a for a in sys.argv[1:]):
+        sys.exit(__doc__.strip().splitlines()[4].strip())
+    print("| scenario | policy, mode | failed of N | stuck | oscillating | room unexplored | none of these |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    for arg in sys.argv[1:]:
+        label, path = arg.split("=", 1)
+        episodes = rows(path, "episodes.csv")
+        behaviour = {r["seed"]: r for r in rows(path, "behaviour.csv")}
+        failed = [behaviour[e["seed"]] for e in episodes if e["success"] == "0"]
+        stuck = sum(b["stuck"] == "1" for b in failed)
+        oscillating = sum(b["oscillating"] == "1" for b in failed)
+        unexplored = sum(b["rooms_unexplored"] != "0" for b in failed)
+        none = sum(b["stuck"] == "0" and b["oscillating"] == "0" and b["rooms_unexplored"] == "0" for b in failed)
+        cells = [f"{len(failed)} of {len(episodes)}"] + ([str(n) for n in (stuck, oscillating, unexplored, none)]
+                                                         if failed else ["—"] * 4)
+        print(f"| {label} | " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
