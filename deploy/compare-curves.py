@@ -66,12 +66,14 @@ def plot(runs, window, png):
             series.append((name.replace('"', "'"), data))
         titles = ("mean episode return", "success rate", "H_μ at episode end")
         script = [f'set terminal pngcairo size 1500,420 font ",10"', f'set output "{png}"',
-                  "set termoption noenhanced", "set multiplot layout 1,3", "set grid", "set key bottom right", 'set xlabel "env steps"']
+                  "set termoption noenhanced", "set multiplot layout 1,3", "set grid", "set key bottom right", 'set xlabel "env steps (millions)"']
         for col, title in enumerate(titles, start=2):
             script.append(f'set title "{title} (mean over {window:g} steps)"')
+            if col == 3:
+                script.append("set key top left")  # success rises to the right: the upper left is free
             if col == 4:
                 script.append("set key top right")
-            script.append("plot " + ", ".join(f'"{d}" using 1:{col} with lines lw 2 title "{n}"' for n, d in series))
+            script.append("plot " + ", ".join(f'"{d}" using ($1/1e6):{col} with lines lw 2 title "{n}"' for n, d in series))
         script.append("unset multiplot")
         subprocess.run(["gnuplot"], input="\n".join(script), text=True, check=True)
 
