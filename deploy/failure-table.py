@@ -25,7 +25,7 @@ def rows(path, name):
 
 def main():
     if len(sys.argv) < 2 or any("=" not in a for a in sys.argv[1:]):
-        sys.exit(__doc__.strip().splitlines()[4].strip())
+        sys.exit("usage: " + next(line.strip() for line in __doc__.splitlines() if "failure-table.py LABEL" in line))
     print("| scenario | policy, mode | failed of N | stuck | oscillating | room unexplored | none of these |")
     print("|---|---|---:|---:|---:|---:|---:|")
     for arg in sys.argv[1:]:

@@ -62,6 +62,8 @@ grep -q "^| multi-room | random | 6 of 6 | [0-9]* | [0-9]* | $random_unexplored 
   { cat "$work/failures.md"; fail "random's failures miscounted from gzipped records"; }
 if python3 "$src/deploy/failure-table.py" "x=$work/none" > "$work/bad.log" 2>&1; then fail "a missing folder was accepted"; fi
 grep -q "$work/none/episodes.csv does not exist" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear failure-table error"; }
+if python3 "$src/deploy/failure-table.py" > "$work/bad.log" 2>&1; then fail "failure-table.py ran without arguments"; fi
+grep -q "^usage: deploy/failure-table.py LABEL=EVAL_DIR" "$work/bad.log" || { cat "$work/bad.log"; fail "no usage line"; }
 
 # Bad input: a row without its comparison, and a study without the full row.
 sed -i '/no-depth-1M-sampled/d' "$study/compare-sampled/tests.csv"
