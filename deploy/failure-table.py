@@ -8,19 +8,9 @@ criteria docs/evaluation.md defines; prints a markdown table.
 
 LABEL is the row's first cells, e.g. "multi-room | multi-room, sampled". Standard library only.
 """
-import csv
-import gzip
-import os
 import sys
 
-
-def rows(path, name):
-    plain = os.path.join(path, name)
-    if os.path.exists(plain):
-        return list(csv.DictReader(open(plain, newline="")))
-    if name == "episodes.csv" and os.path.exists(plain + ".gz"):
-        return list(csv.DictReader(gzip.open(plain + ".gz", "rt", newline="")))
-    sys.exit(f"failure-table: {plain} does not exist")
+from eval_records import read_records
 
 
 def main():
@@ -30,8 +20,8 @@ def main():
     print("|---|---|---:|---:|---:|---:|---:|")
     for arg in sys.argv[1:]:
         label, path = arg.split("=", 1)
-        episodes = rows(path, "episodes.csv")
-        behaviour = {r["seed"]: r for r in rows(path, "behaviour.csv")}
+        episodes = read_records(path, "episodes.csv", "failure-table")
+        behaviour = {r["seed"]: r for r in read_records(path, "behaviour.csv", "failure-table")}
         failed = [behaviour[e["seed"]] for e in episodes if e["success"] == "0"]
         stuck = sum(b["stuck"] == "1" for b in failed)
         oscillating = sum(b["oscillating"] == "1" for b in failed)

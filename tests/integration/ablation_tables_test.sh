@@ -4,7 +4,8 @@
 # random for the depth row. The tables carry each row's summary beside the thesis's, the findings
 # come out as their tests say (depth worst: yes; more steps and fewer invalid actions for an
 # identical row: no), and a study without its full row or its comparison is refused by name. The
-# failure table (deploy/failure-table.py) is checked on the same evaluations.
+# failure table (deploy/failure-table.py) and the entropy milestones (deploy/entropy-milestones.py) are
+# checked on the same evaluations.
 #   ablation_tables_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 src=$1 bin=$2
@@ -64,6 +65,28 @@ if python3 "$src/deploy/failure-table.py" "x=$work/none" > "$work/bad.log" 2>&1;
 grep -q "$work/none/episodes.csv does not exist" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear failure-table error"; }
 if python3 "$src/deploy/failure-table.py" > "$work/bad.log" 2>&1; then fail "failure-table.py ran without arguments"; fi
 grep -q "^usage: deploy/failure-table.py LABEL=EVAL_DIR" "$work/bad.log" || { cat "$work/bad.log"; fail "no usage line"; }
+
+# deploy/entropy-milestones.py: its H_mu < 0.05 column is the median of qs-eval's success_step (the
+# episodes that succeeded), random reaches no threshold at all, and bad thresholds are refused.
+greedy_dir="$study/full/eval/full-1M-sampled-multi-room"
+successes=$(awk -F, 'NR > 1 && $2 == 1 { print $3 }' "$greedy_dir/episodes.csv" | sort -n)
+n_success=$(wc -l <<<"$successes")
+median=$(awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }' <<<"$successes")
+python3 "$src/deploy/entropy-milestones.py" "greedy=$greedy_dir" \
+  "random=$study/no-depth/eval/no-depth-1M-sampled-multi-room" > "$work/milestones.md" ||
+  { cat "$work/milestones.md"; fail "entropy-milestones.py failed"; }
+grep -q "^| greedy | .* | $median ($n_success of 6) | [0-9.]* ($n_success of 6) |$" "$work/milestones.md" ||
+  { cat "$work/milestones.md"; fail "the 0.05 milestone is not the median success step $median of $n_success"; }
+grep -q "^| random | .* | — (0 of 6) | — (0 of 6) |$" "$work/milestones.md" ||
+  { cat "$work/milestones.md"; fail "random reached the success level"; }
+if python3 "$src/deploy/entropy-milestones.py" --thresholds 0.1,1.5 "g=$greedy_dir" > "$work/bad.log" 2>&1; then
+  fail "a threshold above 1 bit was accepted"
+fi
+grep -q "thresholds 0.1,1.5: give two or more distinct values between 0 and 1" "$work/bad.log" ||
+  { cat "$work/bad.log"; fail "unclear threshold error"; }
+if python3 "$src/deploy/entropy-milestones.py" "g=$work/none" > "$work/bad.log" 2>&1; then fail "a missing folder was accepted"; fi
+grep -q "^entropy-milestones: $work/none/episodes.csv does not exist$" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear missing-folder error"; }
+[ "$(wc -l < "$work/bad.log")" = 1 ] || { cat "$work/bad.log"; fail "a table was begun before the error"; }
 
 # Bad input: a row without its comparison, and a study without the full row.
 sed -i '/no-depth-1M-sampled/d' "$study/compare-sampled/tests.csv"
