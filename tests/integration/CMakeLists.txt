@@ -76,6 +76,12 @@ add_test(NAME AblationTables.WritesTheThesisTablesAndChecksItsFindings
                  $<TARGET_FILE_DIR:qs-eval>)
 set_tests_properties(AblationTables.WritesTheThesisTablesAndChecksItsFindings PROPERTIES LABELS integration TIMEOUT 240)
 
+# deploy/compare-curves.py on made-up curves with known answers: windowed means, the training
+# episode length (--lengths), a resumed run's repeated updates, the plot (a second).
+add_test(NAME CompareCurves.MatchedStepMeansAndEpisodeLengths
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/compare_curves_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(CompareCurves.MatchedStepMeansAndEpisodeLengths PROPERTIES LABELS integration TIMEOUT 60)
+
 # deploy/ship-policy.sh on a tiny trained and evaluated policy folder: fp32 refused, records
 # gzipped and still read by qs-eval compare, SVGs dropped, the 16 MB limit enforced.
 add_test(NAME ShipPolicy.GzipsRecordsAndHoldsTheSizeLimit
