@@ -56,5 +56,6 @@ def main():
         cells.append(median_cell(endgame, len(episodes)))
         print(f"| {label} | " + " | ".join(cells) + " |")
 
+
 if __name__ == "__main__":
     main()
