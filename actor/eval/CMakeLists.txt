@@ -7,6 +7,7 @@ target_sources(qs_actor PRIVATE
   results_io.cpp
   episode_media.cpp
   episode_behaviour.cpp
+  episode_trace.cpp
   plots.cpp
   compare.cpp
   eval_command.cpp)

@@ -15,6 +15,7 @@
 #include "actor/eval/compare.h"
 #include "actor/eval/episode_behaviour.h"
 #include "actor/eval/episode_media.h"
+#include "actor/eval/episode_trace.h"
 #include "actor/eval/plots.h"
 #include "actor/eval/results_io.h"
 #include "actor/eval/runner.h"
@@ -86,9 +87,11 @@ EvaluateResult Evaluate(const EvaluateOptions& o) {
   if (o.progress) run.progress = [&](int done, int total) { ProgressBar(done, total, seconds()); };
   const int media = std::min(o.media_episodes, o.episodes);
   std::vector<Behaviour> behaviour(run.seeds.size());  // one per episode, each filled by its own observer
+  std::vector<std::vector<TraceRow>> trace(o.trace ? run.seeds.size() : 0);
   run.observer = [&](int i) -> std::unique_ptr<EpisodeObserver> {
     auto all = std::make_unique<Observers>();
     all->Add(std::make_unique<EpisodeBehaviour>(&behaviour[i]));
+    if (o.trace) all->Add(std::make_unique<EpisodeTrace>(&trace[i]));
     if (i < media) {
       MediaOptions m;
       const std::string suffix = media > 1 ? "_" + std::to_string(run.seeds[i]) : "";
@@ -106,6 +109,7 @@ EvaluateResult Evaluate(const EvaluateOptions& o) {
 
   WriteEpisodesCsv(dir.path() + "/episodes.csv", records);
   WriteBehaviourCsv(dir.path() + "/behaviour.csv", behaviour);
+  if (o.trace) WriteTraceCsv(dir.path() + "/steps.csv", trace);
   WriteCurvesCsv(dir.path() + "/curves.csv", result.summary);
   // The failure analysis (episode_behaviour.h): of the episodes that did not succeed by the end,
   // how many were stuck, oscillated, or left a room unexplored (categories overlap).

@@ -22,6 +22,7 @@ struct EvaluateOptions {
   std::string out = "runs/eval";  // results go to <out>/<method>-<scenario>/
   int media_episodes = 1;     // trajectory figure + video for the first N episodes
   bool plots = true;
+  bool trace = false;         // steps.csv: every step's action, pose and what an invalid move hit
   bool progress = false;      // progress bar on stderr
 };
 

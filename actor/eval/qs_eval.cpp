@@ -37,6 +37,7 @@ int Main(int argc, char** argv) {
   cli.AddSwitch("--sample", "network: sample actions from the policy instead of taking the argmax");
   cli.AddFlag("--sample-seed", "S", "network: seed of the sampling streams (one per episode, with its world seed)", "1");
   cli.AddSwitch("--no-plots", "skip the gnuplot figures");
+  cli.AddSwitch("--trace", "also write steps.csv: every step's action, pose and, for an invalid action, what it hit");
   cli.AddRunConfigFlags();
   cli.Parse(argc, argv);
   if (cli.help()) {
@@ -85,6 +86,7 @@ int Main(int argc, char** argv) {
     if (cli.Has("--out")) o.out = cli.Get("--out");
     o.media_episodes = cli.GetInt("--media");
     o.plots = !cli.GetSwitch("--no-plots");
+    o.trace = cli.GetSwitch("--trace");
     o.progress = ::isatty(STDERR_FILENO) != 0;
     const EvaluateResult r = Evaluate(o);
     std::cout << FormatTable({r.summary});

@@ -134,7 +134,8 @@ FloorPlan GenerateFloorPlan(const ScenarioConfig& cfg, Rng& rng) {
     plan.attempts = attempt;
     std::vector<double> sizes(n);
     for (double& s : sizes) s = rng.Uniform(1.0, cfg.size_ratio());
-    plan.rooms = SquarifiedTreemap(sizes, floor);  // normalises the sizes to the floor area
+    plan.rooms = SquarifiedTreemap(sizes, floor,  // normalises the sizes to the floor area
+                                   cfg.treemap_sorted() ? TreemapOrder::kLargestFirst : TreemapOrder::kAsGiven);
     plan.walls = FindSharedWalls(plan.rooms, cfg.wall_tolerance());
 
     // link_rooms: walls that can hold a doorway, in random order (Fisher-Yates on our Rng, not

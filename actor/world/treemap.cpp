@@ -24,7 +24,7 @@ double AspectRatio(const Rect& r) {
   return std::max(w / d, d / w);
 }
 
-std::vector<Rect> SquarifiedTreemap(const std::vector<double>& areas, const Rect& bounds) {
+std::vector<Rect> SquarifiedTreemap(const std::vector<double>& areas, const Rect& bounds, TreemapOrder order_by) {
   const size_t n = areas.size();
   if (n == 0) return {};
   if (!(bounds.x1 > bounds.x0) || !(bounds.y1 > bounds.y0)) {
@@ -37,9 +37,11 @@ std::vector<Rect> SquarifiedTreemap(const std::vector<double>& areas, const Rect
   // Largest first; equal areas keep input order, so the result does not depend on std::sort.
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), size_t{0});
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return areas[a] != areas[b] ? areas[a] > areas[b] : a < b;
-  });
+  if (order_by == TreemapOrder::kLargestFirst) {
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+      return areas[a] != areas[b] ? areas[a] > areas[b] : a < b;
+    });
+  }
   double x0 = bounds.x0, y0 = bounds.y0;
   const double x1 = bounds.x1, y1 = bounds.y1;
   double total = 0;
@@ -53,16 +55,17 @@ std::vector<Rect> SquarifiedTreemap(const std::vector<double>& areas, const Rect
   while (start < n) {
     const bool column = (x1 - x0) >= (y1 - y0);  // row along the shorter (vertical) side
     const double side = column ? (y1 - y0) : (x1 - x0);
-    // Grow the row while its worst aspect ratio does not get worse. Pieces are sorted, so the
-    // row's largest piece is its first and its smallest its last.
+    // Grow the row while its worst aspect ratio does not get worse. The row's largest and
+    // smallest pieces are tracked (largest first, they are its first and its last piece).
     size_t end = start + 1;
-    double sum = sorted[start];
-    double worst = WorstRatio(sorted[start], sorted[start], sum, side);
+    double sum = sorted[start], largest = sorted[start], smallest = sorted[start];
+    double worst = WorstRatio(largest, smallest, sum, side);
     while (end < n) {
       const double grown = sum + sorted[end];
-      const double w = WorstRatio(sorted[start], sorted[end], grown, side);
+      const double big = std::max(largest, sorted[end]), small = std::min(smallest, sorted[end]);
+      const double w = WorstRatio(big, small, grown, side);
       if (w > worst) break;
-      sum = grown, worst = w, ++end;
+      sum = grown, worst = w, largest = big, smallest = small, ++end;
     }
     // Thickness of the row; the last row takes exactly what is left.
     const double extent = column ? (x1 - x0) : (y1 - y0);

@@ -1,7 +1,7 @@
 // Squarified treemap (Bruls, Huizing, van Wijk, "Squarified Treemaps", 2000).
 //
 // Divides a rectangle into one rectangle per area so that the pieces are close to square. Areas
-// are taken largest first; each row of pieces is laid along the shorter side of the rectangle
+// are taken largest first (or as given, TreemapOrder); each row of pieces is laid along the shorter side of the rectangle
 // that is still free, and a piece joins the current row as long as that does not make the row's
 // worst aspect ratio worse. A finished row is a column at the free rectangle's left edge (x0)
 // when the free rectangle is at least as wide as it is deep, otherwise a strip at its bottom
@@ -21,11 +21,16 @@
 
 namespace qs {
 
+// The order in which pieces are laid: the paper's largest first, or as given (what the Python
+// squarify package does with unsorted sizes, as one public floor-plan generator passes them).
+enum class TreemapOrder { kLargestFirst, kAsGiven };
+
 // One Rect per input area, in input order (result[i] has area areas[i], up to rounding). The
 // areas must be positive and finite; they are scaled by a common factor so that they sum to
 // bounds.Area() (callers need not normalise exactly). Throws std::invalid_argument on a
 // non-positive or non-finite area or an empty bounds rectangle. Empty input gives empty output.
-std::vector<Rect> SquarifiedTreemap(const std::vector<double>& areas, const Rect& bounds);
+std::vector<Rect> SquarifiedTreemap(const std::vector<double>& areas, const Rect& bounds,
+                                    TreemapOrder order = TreemapOrder::kLargestFirst);
 
 // max(width / depth, depth / width) >= 1; infinite for a degenerate rectangle.
 double AspectRatio(const Rect& r);

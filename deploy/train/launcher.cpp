@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -23,6 +24,8 @@
 #include "common/transport/participant.h"
 #include "common/transport/reader.h"
 #include "common/transport/transport_config.h"
+#include "learner/checkpoint_store.h"
+#include "learner/service/run_folder.h"
 #include "proto/metrics.pb.h"
 
 namespace qs {
@@ -107,6 +110,32 @@ void PrintProgress(const TrainingMetrics& m, int64_t total_steps, int64_t steps_
                m.episodes().mean_final_entropy(), m.actors_alive(), eta, tty ? "   " : "\n");
 }
 
+// What the user got and where, once the learner has exited: the last window's metrics, the run
+// folder, and the commands that come next (TensorBoard, a 200-episode evaluation in the headline
+// mode, sampled; docs/evaluation.md, and how to continue the run).
+void PrintSummary(const RunConfig& cfg, const std::string& run_dir, const std::string& bin_dir_abs, int code,
+                  double wall_s, const std::optional<TrainingMetrics>& last, double last_wall_s, int64_t steps_at_start) {
+  const RunFolder folder{run_dir};
+  const std::string bin_dir = std::filesystem::proximate(bin_dir_abs).string();  // build/release/bin from the repo
+  std::fprintf(stderr, "\nqs-train: run '%s' %s after %.0f s (learner exit code %d)\n", cfg.run_id().c_str(),
+               code == 0 ? "finished" : "stopped", wall_s, code);
+  if (last) {
+    // The rate the progress line showed last: this launch's steps over the time they took.
+    const double rate = (last->env_steps() - std::max<int64_t>(0, steps_at_start)) / std::max(1e-9, last_wall_s);
+    std::fprintf(stderr, "  last window  update %lu, %ld env steps, %.0f env steps/s: success %.2f, H_mu %.3f, return %.2f\n",
+                 static_cast<unsigned long>(last->update()), static_cast<long>(last->env_steps()), rate,
+                 last->episodes().success_rate(), last->episodes().mean_final_entropy(), last->episodes().mean_return());
+  } else {
+    std::fprintf(stderr, "  last window  no update finished in this launch\n");
+  }
+  std::fprintf(stderr, "  run folder   %s (metrics.jsonl, tb/, checkpoints/, logs/)\n", run_dir.c_str());
+  std::fprintf(stderr, "  policy       %s\n", folder.weights().c_str());
+  std::fprintf(stderr, "  TensorBoard  tensorboard --logdir %s\n", folder.tensorboard().c_str());
+  std::fprintf(stderr, "  evaluate     %s/qs-eval --policy %s --config %s --episodes 200 --sample\n", bin_dir.c_str(),
+               folder.weights().c_str(), folder.config().c_str());
+  std::fprintf(stderr, "  continue     %s/qs-train --run %s --resume --steps N\n", bin_dir.c_str(), cfg.run_id().c_str());
+}
+
 // Creates <run_dir>/logs and writes the config the learner reads to <run_dir>/launch.pbtxt.
 std::string WriteLaunchConfig(const RunConfig& cfg, const std::string& run_dir) {
   std::error_code ec;
@@ -119,7 +148,27 @@ std::string WriteLaunchConfig(const RunConfig& cfg, const std::string& run_dir) 
   return path;
 }
 
+bool HasCheckpoints(const std::string& run_dir) {
+  const std::string dir = RunFolder{run_dir}.checkpoints();
+  std::error_code ec;
+  return std::filesystem::is_directory(dir, ec) && !CheckpointStore(dir, 1).List().empty();
+}
+
 }  // namespace
+
+std::string FreshRunId(const std::string& runs_dir, const std::string& run_id) {
+  if (!HasCheckpoints(runs_dir + "/" + run_id)) return run_id;
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &local);
+  const std::string base = run_id + "-" + stamp;
+  std::string id = base;
+  std::error_code ec;
+  for (int n = 2; std::filesystem::exists(runs_dir + "/" + id, ec); ++n) id = base + "-" + std::to_string(n);
+  return id;
+}
 
 void MakeRunKeystore(const std::string& bin_dir, const std::string& dir, const std::string& run_id, int actors,
                      const std::string& log_path) {
@@ -189,6 +238,8 @@ int RunLauncher(const LaunchOptions& o) {
   std::optional<int> learner_status;
   const int64_t batch_steps = int64_t{cfg.ppo().n_envs()} * cfg.ppo().n_steps();
   int64_t steps_at_start = -1;  // env steps of the run when this launch began, from the first metrics
+  std::optional<TrainingMetrics> last;  // the newest update's metrics, for the summary
+  double last_wall = 0;                 // and when it arrived (s since the launch)
   const auto t0 = std::chrono::steady_clock::now();
   while (!(learner_status = children.LearnerExited())) {
     // Ctrl-C / SIGTERM: the learner first (it saves its weights), the actors after it exits.
@@ -206,13 +257,15 @@ int RunLauncher(const LaunchOptions& o) {
       // The first update's batch was collected in this launch: the run stood one batch earlier.
       if (steps_at_start < 0) steps_at_start = std::max<int64_t>(0, r.message.env_steps() - batch_steps);
       PrintProgress(r.message, cfg.ppo().total_steps(), steps_at_start, wall, tty);
+      last = r.message;
+      last_wall = wall;
     }
   }
   children.StopActors();
   const int status = *learner_status;
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  std::fprintf(stderr, "\nqs-train: learner exited with %d; weights in %s/checkpoints/weights.pb, metrics in %s/metrics.jsonl\n",
-               code, run_dir.c_str(), run_dir.c_str());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  PrintSummary(cfg, run_dir, o.bin_dir, code, wall, last, last_wall, steps_at_start);
   return code;
 }
 

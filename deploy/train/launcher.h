@@ -50,6 +50,10 @@ struct LaunchOptions {
 void MakeRunKeystore(const std::string& bin_dir, const std::string& dir, const std::string& run_id, int actors,
                      const std::string& log_path);
 
+// run_id itself while <runs_dir>/<run_id> holds no checkpoint; otherwise
+// "<run_id>-YYYYmmdd-HHMMSS" (local time), with "-2", "-3", ... appended while that is taken too.
+std::string FreshRunId(const std::string& runs_dir, const std::string& run_id);
+
 // Returns the learner's exit code (0 on a completed budget). ConfigError / IoError for bad input.
 int RunLauncher(const LaunchOptions& options);
 

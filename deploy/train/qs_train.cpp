@@ -72,6 +72,16 @@ int Main(int argc, char** argv) {
                   : !warm_start.empty() ? cli.LoadRunConfigOr(warm_start + "/config.pbtxt")
                                         : cli.LoadRunConfig();
   if (cli.Has("--run")) cfg.set_run_id(cli.Get("--run"));
+  // A second run of the same preset gets a name of its own instead of the learner's refusal to
+  // overwrite: only when the user named no run (a named run that exists is still refused).
+  if (!cli.Given("--run") && !resume) {
+    const std::string taken = cfg.run_id();
+    cfg.set_run_id(FreshRunId(cli.Get("--runs-dir"), taken));
+    if (cfg.run_id() != taken) {
+      std::fprintf(stderr, "qs-train: run '%s' already has checkpoints; this run is '%s' (--run %s --resume continues the other)\n",
+                   taken.c_str(), cfg.run_id().c_str(), taken.c_str());
+    }
+  }
   // A resumed or warm-started run keeps its budget unless --steps says otherwise.
   if ((!resume && warm_start.empty()) || cli.Given("--steps")) cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
   ApplyTransportFlags(cli, cfg.mutable_transport());

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <set>
 
+#include "common/error.h"
 #include "learner/replay/replay_stats.h"
 #include "learner/replay/rollout_files.h"
 #include "tests/integration/process.h"
@@ -87,7 +88,19 @@ TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
   const pid_t actor = children.Add(testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain=" + D}, (dir / "actor.log").string()));
   const int learner_status = testing::WaitExit(learner, 120s);
   ASSERT_TRUE(ExitedOk(learner_status)) << ReadText(dir / "learner.log");
-  std::this_thread::sleep_for(300ms);
+  // The recorder records what it hears: until it holds the 8 chunks the learner trained on (its
+  // open file is read as it grows), for at most 10 s; the assertions below need at least one.
+  auto recorded_chunks = [&]() -> uint64_t {
+    try {
+      return ComputeRolloutStats(ListRolloutFiles({(runs / run / "recorded").string()})).chunks;
+    } catch (const IoError&) {  // no folder or no file yet
+      return 0;
+    }
+  };
+  for (const auto deadline = std::chrono::steady_clock::now() + 10s;
+       recorded_chunks() < 8 && std::chrono::steady_clock::now() < deadline;) {
+    std::this_thread::sleep_for(50ms);
+  }
   kill(recorder, SIGTERM);
   const int recorder_status = testing::WaitExit(recorder, 20s);
   testing::Stop(actor);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -54,6 +55,7 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
   Participant participant(tc, "test");
   Reader<TrainingMetrics> metrics(participant, kMetricsTopic, run, tc);
   Reader<Heartbeat> status(participant, kStatusTopic, run, tc);
+  std::mutex heard;  // guards actor_version, which the listener fills while the test waits on it
   std::map<uint32_t, uint64_t> actor_version;  // actor id -> highest policy version heard
   std::vector<TrainingMetrics> seen;
   std::atomic<bool> done{false};
@@ -64,6 +66,7 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
       metrics.Take(&m, 50ms);
       status.TakeAvailable(&h);
       for (auto& r : m) seen.push_back(r.message);
+      std::lock_guard<std::mutex> lock(heard);
       for (auto& r : h) {
         if (r.message.has_actor()) {
           auto& v = actor_version[r.message.actor().actor_id()];
@@ -74,6 +77,12 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
       h.clear();
     }
   });
+  // Both actors have reported acting with weights of version >= v.
+  auto both_actors_at = [&](uint64_t v) {
+    std::lock_guard<std::mutex> lock(heard);
+    return actor_version.size() == 2 && std::all_of(actor_version.begin(), actor_version.end(),
+                                                    [&](const auto& kv) { return kv.second >= v; });
+  };
 
   const pid_t learner = testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
                                         (dir / "runs").string(), "--checkpoint-every", "1"},
@@ -85,8 +94,12 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
                                     (dir / ("actor" + std::to_string(id) + ".log")).string()));
   }
   const int status_code = testing::WaitExit(learner, 120s);
-  // Give the actors a moment to report the last version, then stop them as an operator would.
-  std::this_thread::sleep_for(600ms);
+  // Until both actors have reported acting with published weights (their heartbeats come every
+  // 0.2 s), then stop them as an operator would; the assertions below say which did not.
+  for (const auto deadline = std::chrono::steady_clock::now() + 10s;
+       !both_actors_at(1) && std::chrono::steady_clock::now() < deadline;) {
+    std::this_thread::sleep_for(20ms);
+  }
   for (pid_t a : actors) testing::Stop(a);
   done = true;
   listener.join();

@@ -80,5 +80,25 @@ TEST(RunPresetsTest, PresetsMatchTheThesisScenarios) {
   }
 }
 
+// The scenario presets train the network every shipped policy was trained with (models/), so
+// that `bash deploy/run.sh` and `qs-train --config deploy/configs/NAME.pbtxt` reproduce them.
+TEST(RunPresetsTest, ScenarioPresetsTrainTheShippedPoliciesNetwork) {
+  auto load = [](const std::string& path) {
+    RunConfig cfg;
+    LoadConfigFile(path, &cfg);
+    return cfg;
+  };
+  const RunConfig shipped = load("models/multi-room/config.pbtxt");
+  ASSERT_TRUE(shipped.network().critic_lstm());  // not the proto default, which the presets once trained
+  const std::string network = ToTextConfig(shipped.network());
+  EXPECT_EQ(ToTextConfig(load("models/varying-doorway/config.pbtxt").network()), network);
+  EXPECT_EQ(ToTextConfig(load("deploy/configs/ablations/full.pbtxt").network()), network);
+  for (const char* scenario : {"single-room", "multi-room", "varying-doorway"}) {
+    const RunConfig preset = load(std::string("deploy/configs/") + scenario + ".pbtxt");
+    EXPECT_EQ(preset.scenario().preset(), scenario);
+    EXPECT_EQ(ToTextConfig(preset.network()), network) << "deploy/configs/" << scenario << ".pbtxt";
+  }
+}
+
 }  // namespace
 }  // namespace qs

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -106,6 +107,48 @@ TEST(TreemapTest, RandomAreasMatchAndTileExactly) {
     }
     ExpectTiling(r, bounds);
   }
+}
+
+TEST(TreemapTest, AsGivenOrderTilesExactlyAndLaysTheFirstPieceFirst) {
+  Rng rng(321);
+  for (int trial = 0; trial < 500; ++trial) {
+    const int n = 1 + static_cast<int>(rng.Below(12));
+    const float w = static_cast<float>(rng.Uniform(1, 30)), d = static_cast<float>(rng.Uniform(1, 30));
+    const Rect bounds{0, 0, w, d};
+    std::vector<double> areas(n);
+    double total = 0;
+    for (double& a : areas) total += (a = rng.Uniform(0.01, 10));
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const auto r = SquarifiedTreemap(areas, bounds, TreemapOrder::kAsGiven);
+    ASSERT_EQ(r.size(), areas.size());
+    for (int i = 0; i < n; ++i) {
+      const double want = areas[i] / total * double(w) * d;
+      EXPECT_NEAR(double(r[i].Width()) * r[i].Depth(), want, 1e-4 * want + 1e-6);
+    }
+    ExpectTiling(r, bounds);
+    // The first piece given starts the first row, at the rectangle's corner.
+    EXPECT_EQ(r[0].x0, bounds.x0);
+    EXPECT_EQ(r[0].y0, bounds.y0);
+    // Already sorted input: the two orders are the same layout, bit for bit.
+    std::vector<double> sorted = areas;
+    std::sort(sorted.begin(), sorted.end(), std::greater<double>());
+    const auto a = SquarifiedTreemap(sorted, bounds, TreemapOrder::kAsGiven);
+    const auto b = SquarifiedTreemap(sorted, bounds, TreemapOrder::kLargestFirst);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_EQ(a[i].x0, b[i].x0);
+      EXPECT_EQ(a[i].y0, b[i].y0);
+      EXPECT_EQ(a[i].x1, b[i].x1);
+      EXPECT_EQ(a[i].y1, b[i].y1);
+    }
+  }
+  // Smallest first in a square: the as-given row starts with the 1, the sorted one with the 4.
+  const auto small_first = SquarifiedTreemap({1, 2, 3, 4}, Rect{0, 0, 10, 10}, TreemapOrder::kAsGiven);
+  const auto largest_first = SquarifiedTreemap({1, 2, 3, 4}, Rect{0, 0, 10, 10});
+  EXPECT_EQ(small_first[0].x0, 0.0f);
+  EXPECT_EQ(small_first[0].y0, 0.0f);
+  EXPECT_EQ(largest_first[3].x0, 0.0f);
+  EXPECT_EQ(largest_first[3].y0, 0.0f);
+  EXPECT_FALSE(largest_first[0].x0 == 0.0f && largest_first[0].y0 == 0.0f);
 }
 
 TEST(TreemapTest, AspectRatioBoundedForRoomSizes) {

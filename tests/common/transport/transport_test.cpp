@@ -307,7 +307,8 @@ TEST(TransportTest, PartitionsIsolateRuns) {
   }
   auto got_a = TakeN(reader_a, 5, 5s);
   auto got_b = TakeN(reader_b, 5, 5s);
-  std::this_thread::sleep_for(300ms);  // anything crossing over would have arrived by now
+  // No window to wait for crossings: each writer is matched to its own run's reader only
+  // (asserted below), so the other run's reader is never sent anything.
   reader_a.TakeAvailable(&got_a);
   reader_b.TakeAvailable(&got_b);
   ASSERT_EQ(got_a.size(), 5u);
