@@ -8,3 +8,6 @@ target_compile_definitions(test_deploy_export PRIVATE QS_EXPORT_BINARY="$<TARGET
 # The shipped multi-room model at full size over 512 steps (a few seconds; models/multi-room).
 qs_add_test(test_deploy_export_shipped export/shipped_model_test.cpp)
 target_link_libraries(test_deploy_export_shipped PRIVATE qs_export)
+# deploy/train: what qs-train decides before it starts the learner and the actors.
+qs_add_test(test_deploy_train train/launcher_test.cpp)
+target_link_libraries(test_deploy_train PRIVATE qs_train)
