@@ -79,11 +79,14 @@ clone_head() {
 
 # Runs a command in the root, as root, in the clone, in a mount namespace of its own: proc, sys,
 # dev, a tmpfs /run (ip netns keeps its namespaces there) and /dev/shm (Cyclone's and OpenMP's
-# shared memory) vanish when the command ends, whatever happens to it.
+# shared memory) vanish when the command ends, whatever happens to it. The root is bound onto
+# itself first, so that "/" is a mount point inside, as on a machine: ip netns and the disk-full
+# tests change the propagation of "/" (mount --make-rslave /), which a plain directory refuses.
 in_root() {
   unshare --mount --propagation private -- bash -c '
     set -e
     r="$1"; shift
+    mount --bind "$r" "$r"
     mount -t proc proc "$r/proc"
     mount --rbind /sys "$r/sys"
     mount --rbind /dev "$r/dev"
