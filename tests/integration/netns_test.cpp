@@ -118,6 +118,16 @@ TEST(NetnsTest, ThreeHostsTrainAndACutActorRejoins) {
     latest_weights |= a && a->version >= version_at_up;
   }
   EXPECT_TRUE(latest_weights) << "actor 1 never logged acting with weights v" << version_at_up << " or newer";
+  // Its heartbeats re-match on their own topic, independently of its chunks, and may come a
+  // heartbeat period or more after its first chunk: until an update after the rejoin counts both
+  // actors alive again (what the metrics check below asserts), for at most 30 s.
+  const fs::path metrics_file = dir / "runs" / run / "metrics.jsonl";
+  progress.Until(30s, [&] {
+    const auto lines = testing::ReadLines(metrics_file.string());
+    if (lines.empty()) return false;
+    return testing::JsonNumber(lines.back(), "update").value_or(0) > rejoin_update &&
+           testing::JsonNumber(lines.back(), "actors_alive") == 2u;
+  });
 
   // 4. Stop as an operator would: the learner checkpoints and exits 0.
   kill(learner, SIGTERM);
@@ -129,7 +139,7 @@ TEST(NetnsTest, ThreeHostsTrainAndACutActorRejoins) {
   // Metrics: nothing malformed or foreign; while actor 1 was cut off long enough for its
   // heartbeats to lapse (5 s lease) the learner counted one actor alive, and two again after.
   std::map<uint64_t, std::string> metrics;  // update -> its metrics.jsonl line
-  for (const std::string& line : testing::ReadLines((dir / "runs" / run / "metrics.jsonl").string())) {
+  for (const std::string& line : testing::ReadLines(metrics_file.string())) {
     metrics[testing::JsonNumber(line, "update").value_or(0)] = line;
     for (const char* key : {"unparsable", "wrong_run", "bad_shape", "non_finite", "bad_value"}) {
       EXPECT_EQ(testing::JsonNumber(line, key).value_or(1), 0u) << key << " in " << line;
