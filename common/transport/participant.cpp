@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <map>
+
+#include <dds/ddsi/ddsi_serdata.h>
 
 #include "common/error.h"
 #include "common/transport/dds_check.h"
@@ -112,6 +115,32 @@ void Participant::Release() {
   if (participant_ > 0) DdsCheckNoThrow(dds_delete(participant_), "dds_delete(participant)");
   participant_ = 0;
   ReleaseDomain(domain_id_);
+}
+
+namespace {
+
+// Takes and drops every sample queued in every reader below entity (subscribers, then readers;
+// a take on an entity that is not a reader is refused and ignored).
+void DrainReaders(dds_entity_t entity) {
+  dds_entity_t children[64];
+  const dds_return_t n = dds_get_children(entity, children, 64);
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
+    ddsi_serdata* samples[16] = {};
+    dds_sample_info_t infos[16];
+    dds_return_t got = 0;
+    while ((got = dds_takecdr(children[i], samples, 16, infos, DDS_ANY_STATE)) > 0) {
+      for (dds_return_t k = 0; k < got; ++k) ddsi_serdata_unref(samples[k]);
+    }
+    if (got < 0) DrainReaders(children[i]);  // not a reader: a subscriber holds readers
+  }
+}
+
+}  // namespace
+
+void Participant::StopReceiving() noexcept {
+  DdsCheckNoThrow(dds_domain_set_deafmute(participant_, /*deaf=*/true, /*mute=*/false, DDS_INFINITY),
+                  "dds_domain_set_deafmute");
+  DrainReaders(participant_);
 }
 
 dds_entity_t Participant::topic(Channel channel) {

@@ -58,6 +58,14 @@ class Participant {
   // The topic entity of a channel (type qs::Envelope), created on first use.
   dds_entity_t topic(Channel channel);
 
+  // For a process whose work is done, before its endpoints are deleted: stops this process's
+  // domain from taking in anything more (Cyclone's "deaf" mode; sending still works), then drops
+  // what every reader of this participant holds. With Cyclone 0.10, a receive thread delivering
+  // into a full KEEP_ALL reader (the chunk queue, once the learner stops taking) retries while it
+  // holds back Cyclone's garbage collector, and any reader's dds_delete waits on that collector
+  // for ever (docs/reliability.md). Affects every participant of the domain in this process.
+  void StopReceiving() noexcept;
+
   void RequestShutdown();
   bool shutdown_requested() const { return shutdown_.load(std::memory_order_acquire); }
   // The guard condition RequestShutdown triggers (for attaching to a waitset).

@@ -21,6 +21,11 @@ RecordResult RecordRollouts(const RecordOptions& opt, Participant* participant) 
   // Opened before the config arrives so that no chunk sent meanwhile is missed by this reader.
   Reader<RolloutChunk> chunk_reader(*participant, kRolloutTopic, opt.run, opt.transport);
   Reader<EpisodeSummary> episode_reader(*participant, kEpisodeTopic, opt.run, opt.transport);
+  // On every way out, before the readers are deleted (Participant::StopReceiving says why).
+  struct StopReceivingFirst {
+    Participant* p;
+    ~StopReceivingFirst() { p->StopReceiving(); }
+  } stop_receiving_first{participant};
 
   std::vector<Received<RunConfig>> configs;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.wait_s));

@@ -52,8 +52,10 @@ int Main(int argc, char** argv) {
   signals.Attach(&participant);
   LearnerService learner(opt, &participant);
   learner.Run();
-  // Everything is saved; the DDS teardown (the service's endpoints, then the participant, as this
-  // scope ends) must not hang us.
+  // Everything is saved and published. Nothing more is taken in, so that the teardown (the
+  // service's endpoints, then the participant, as this scope ends) finds no full chunk queue
+  // (Participant::StopReceiving); ExitAfter bounds it all the same.
+  participant.StopReceiving();
   ExitAfter(std::chrono::seconds(5), 0);
   return 0;
 }

@@ -149,5 +149,29 @@ TEST(FaultsTest, LearnerIdlesWithoutActorsAndContinuesWhenTheyReturn) {
   EXPECT_EQ(m.back().env_steps(), 64 * kUpdates);
 }
 
+// The Cyclone DDS teardown hang (docs/reliability.md): one actor killed with SIGKILL while the
+// other keeps sending, then SIGTERM to the learner. Before Participant::StopReceiving, the
+// learner's dds_delete of a reader waited for ever here (6 of 6 tries with SIGTERM within 10 s
+// of the kill) and only ExitAfter's 5 s bound ended the process; now the teardown finishes.
+TEST(FaultsTest, LearnerTearsDownPromptlyWhileAnActorIsKilledAndAnotherStillSends) {
+  const TinyRun r("faults-teardown", 24, 64 * 100000);
+  testing::KillChildrenOnExit children;
+  TransportConfig tc;
+  tc.set_domain_id(r.domain);
+  Participant participant(tc, "test");
+  testing::RunListener listener(participant, r.run, tc);
+  const pid_t learner = children.Add(r.Learner());
+  const pid_t killed = children.Add(r.Actor(0));
+  children.Add(r.Actor(1));
+  ASSERT_TRUE(listener.WaitForUpdate(2, 60s)) << r.Logs();
+  kill(killed, SIGKILL);
+  kill(learner, SIGTERM);
+  const int status = testing::WaitExit(learner, 30s);
+  ASSERT_NE(status, -1) << "learner did not exit: " << r.Logs();
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << r.Logs();
+  const std::string log = testing::ReadText(r.dir / "learner.log");
+  EXPECT_EQ(log.find("DDS teardown did not finish"), std::string::npos) << log;
+}
+
 }  // namespace
 }  // namespace qs
