@@ -88,3 +88,10 @@ add_test(NAME ShipPolicy.GzipsRecordsAndHoldsTheSizeLimit
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/ship_policy_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:qs-train>)
 set_tests_properties(ShipPolicy.GzipsRecordsAndHoldsTheSizeLimit PROPERTIES LABELS integration TIMEOUT 240)
+
+# deploy/world-calibration.py (the distance on made-up evaluations with known answers, real
+# qs-eval runs read back) and deploy/flight-profile.py on a step trace of the random policy.
+add_test(NAME WorldCalibration.DistanceKnownAnswersRealRunsAndFlightProfile
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/world_calibration_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:qs-eval>)
+set_tests_properties(WorldCalibration.DistanceKnownAnswersRealRunsAndFlightProfile PROPERTIES LABELS integration TIMEOUT 240)
