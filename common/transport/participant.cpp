@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <vector>
 
 #include <dds/ddsi/ddsi_serdata.h>
 
@@ -122,9 +123,11 @@ namespace {
 // Takes and drops every sample queued in every reader below entity (subscribers, then readers;
 // a take on an entity that is not a reader is refused and ignored).
 void DrainReaders(dds_entity_t entity) {
-  dds_entity_t children[64];
-  const dds_return_t n = dds_get_children(entity, children, 64);
-  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, 64); ++i) {
+  const dds_return_t count = dds_get_children(entity, nullptr, 0);  // how many there are
+  if (count <= 0) return;
+  std::vector<dds_entity_t> children(static_cast<size_t>(count));
+  const dds_return_t n = dds_get_children(entity, children.data(), children.size());
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, count); ++i) {
     ddsi_serdata* samples[16] = {};
     dds_sample_info_t infos[16];
     dds_return_t got = 0;
