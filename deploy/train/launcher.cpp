@@ -99,10 +99,15 @@ class Children {
   int restarts_ = 0;
 };
 
-// The one live progress line of a metrics message. The rate counts this launch's steps only (a
-// resumed or warm-started run starts at steps_at_start), so that the rate and ETA stay true.
+// Env steps per second of this launch only (a resumed or warm-started run starts at
+// steps_at_start), so that the rate and ETA stay true.
+double LaunchRate(const TrainingMetrics& m, int64_t steps_at_start, double wall_s) {
+  return (m.env_steps() - std::max<int64_t>(0, steps_at_start)) / std::max(1e-9, wall_s);
+}
+
+// The one live progress line of a metrics message.
 void PrintProgress(const TrainingMetrics& m, int64_t total_steps, int64_t steps_at_start, double wall_s, bool tty) {
-  const double rate = (m.env_steps() - steps_at_start) / std::max(1e-9, wall_s);
+  const double rate = LaunchRate(m, steps_at_start, wall_s);
   const double eta = rate > 0 ? (total_steps - m.env_steps()) / rate : 0;
   std::fprintf(stderr, "%supdate %lu  env steps %ld/%ld  %.0f steps/s  return %.2f  success %.2f  H_mu %.3f  actors %u  ETA %.0f s%s",
                tty ? "\r" : "", static_cast<unsigned long>(m.update()), static_cast<long>(m.env_steps()),
@@ -120,8 +125,7 @@ void PrintSummary(const RunConfig& cfg, const std::string& run_dir, const std::s
   std::fprintf(stderr, "\nqs-train: run '%s' %s after %.0f s (learner exit code %d)\n", cfg.run_id().c_str(),
                code == 0 ? "finished" : "stopped", wall_s, code);
   if (last) {
-    // The rate the progress line showed last: this launch's steps over the time they took.
-    const double rate = (last->env_steps() - std::max<int64_t>(0, steps_at_start)) / std::max(1e-9, last_wall_s);
+    const double rate = LaunchRate(*last, steps_at_start, last_wall_s);  // what the progress line showed last
     std::fprintf(stderr, "  last window  update %lu, %ld env steps, %.0f env steps/s: success %.2f, H_mu %.3f, return %.2f\n",
                  static_cast<unsigned long>(last->update()), static_cast<long>(last->env_steps()), rate,
                  last->episodes().success_rate(), last->episodes().mean_final_entropy(), last->episodes().mean_return());
