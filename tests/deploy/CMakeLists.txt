@@ -11,3 +11,7 @@ target_link_libraries(test_deploy_export_shipped PRIVATE qs_export)
 # deploy/train: what qs-train decides before it starts the learner and the actors.
 qs_add_test(test_deploy_train train/launcher_test.cpp)
 target_link_libraries(test_deploy_train PRIVATE qs_train)
+# deploy/analysis: qs-analysis's tests (pytest; the interpreter alone, not the Python module).
+if(Python3_Interpreter_FOUND)
+  add_subdirectory(analysis)
+endif()

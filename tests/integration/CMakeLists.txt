@@ -69,14 +69,14 @@ add_test(NAME Campaign.TrainsEvaluatesAndGoesOnFromItsResultsFolder
                  $<TARGET_FILE_DIR:qs-train>)
 set_tests_properties(Campaign.TrainsEvaluatesAndGoesOnFromItsResultsFolder PROPERTIES LABELS integration TIMEOUT 400)
 
-# deploy/ablation-tables.py on a small study of real greedy and random evaluations: Tables 5.2-5.5
+# qs-analysis ablation-tables on a small study of real greedy and random evaluations: Tables 5.2-5.5
 # beside the thesis's, the findings as their tests say, and the errors of an incomplete study.
 add_test(NAME AblationTables.WritesTheThesisTablesAndChecksItsFindings
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/ablation_tables_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:qs-eval>)
 set_tests_properties(AblationTables.WritesTheThesisTablesAndChecksItsFindings PROPERTIES LABELS integration TIMEOUT 240)
 
-# deploy/compare-curves.py on made-up curves with known answers: windowed means, the training
+# qs-analysis compare-curves on made-up curves with known answers: windowed means, the training
 # episode length (--lengths), a resumed run's repeated updates, the plot (a second).
 add_test(NAME CompareCurves.MatchedStepMeansAndEpisodeLengths
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/compare_curves_test.sh ${PROJECT_SOURCE_DIR})
@@ -89,8 +89,8 @@ add_test(NAME ShipPolicy.GzipsRecordsAndHoldsTheSizeLimit
                  $<TARGET_FILE_DIR:qs-train>)
 set_tests_properties(ShipPolicy.GzipsRecordsAndHoldsTheSizeLimit PROPERTIES LABELS integration TIMEOUT 240)
 
-# deploy/world-calibration.py (the distance on made-up evaluations with known answers, real
-# qs-eval runs read back) and deploy/flight-profile.py on a step trace of the random policy.
+# qs-analysis world-calibration (the distance on made-up evaluations with known answers, real
+# qs-eval runs read back) and qs-analysis flight-profile on a step trace of the random policy.
 add_test(NAME WorldCalibration.DistanceKnownAnswersRealRunsAndFlightProfile
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/world_calibration_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:qs-eval>)

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# deploy/ablation-tables.py on a small study made of real evaluations (6 multi-room episodes):
-# the greedy planner stands in for the full policy and for the local-map row (the same episodes),
-# random for the depth row. The tables carry each row's summary beside the thesis's, the findings
-# come out as their tests say (depth worst: yes; more steps and fewer invalid actions for an
-# identical row: no), and a study without its full row or its comparison is refused by name. The
-# failure table (deploy/failure-table.py) and the entropy milestones (deploy/entropy-milestones.py) are
-# checked on the same evaluations.
+# qs-analysis ablation-tables (deploy/analysis) on a small study made of real evaluations (6
+# multi-room episodes): the greedy planner stands in for the full policy and for the local-map row
+# (the same episodes), random for the depth row. The tables carry each row's summary beside the
+# thesis's, the findings come out as their tests say (depth worst: yes; more steps and fewer invalid
+# actions for an identical row: no), and a study without its full row or its comparison is refused
+# by name. The failure table (qs-analysis failure-table) and the entropy milestones (qs-analysis
+# entropy-milestones) are checked on the same evaluations.
 #   ablation_tables_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 src=$1 bin=$2
@@ -26,8 +26,9 @@ sed -i 's/"method": "full-1M-sampled"/"method": "no-local-map-1M-sampled"/' \
 "$bin/qs-eval" compare "$study"/{full,no-local-map,no-depth}/eval/*-multi-room --out "$study/compare-sampled" \
   --no-plots > /dev/null
 
-tables() { python3 "$src/deploy/ablation-tables.py" --study "$study" --bin "$bin" "$@"; }
-tables > "$work/out.log" 2>&1 || { cat "$work/out.log"; fail "ablation-tables.py failed"; }
+qsa() { python3 "$src/deploy/analysis/qs-analysis" "$@"; }
+tables() { qsa ablation-tables --study "$study" --bin "$bin" "$@"; }
+tables > "$work/out.log" 2>&1 || { cat "$work/out.log"; fail "ablation-tables failed"; }
 readme="$study/README.md"
 [ -f "$readme" ] || fail "no $readme"
 
@@ -50,41 +51,41 @@ grep -q "^| sampled | the entropy-map ablations take fewer invalid actions than 
 grep -q "Rows not trained yet: no-entropy-maps, no-action-vector, no-time-penalty, no-collision-penalty." "$readme" ||
   fail "the rows still to train are not listed"
 
-# deploy/failure-table.py on the same evaluations: greedy's failures counted from its records, and
+# qs-analysis failure-table on the same evaluations: greedy's failures counted from its records, and
 # random's from gzipped ones; every failed episode is in a category or in "none of these".
 gzip -9 "$study/no-depth/eval/no-depth-1M-sampled-multi-room/episodes.csv"
-python3 "$src/deploy/failure-table.py" "multi-room | greedy=$study/full/eval/full-1M-sampled-multi-room" \
+qsa failure-table "multi-room | greedy=$study/full/eval/full-1M-sampled-multi-room" \
   "multi-room | random=$study/no-depth/eval/no-depth-1M-sampled-multi-room" > "$work/failures.md" ||
-  { cat "$work/failures.md"; fail "failure-table.py failed"; }
+  { cat "$work/failures.md"; fail "failure-table failed"; }
 greedy_failed=$(awk -F, 'NR > 1 && $2 == 0' "$study/full/eval/full-1M-sampled-multi-room/episodes.csv" | wc -l)
 grep -q "^| multi-room | greedy | $greedy_failed of 6 |" "$work/failures.md" || { cat "$work/failures.md"; fail "greedy's failures miscounted"; }
 random_unexplored=$(awk -F, 'NR > 1 && $6 != 0' "$study/no-depth/eval/no-depth-1M-sampled-multi-room/behaviour.csv" | wc -l)
 grep -q "^| multi-room | random | 6 of 6 | [0-9]* | [0-9]* | $random_unexplored | [0-9]* |$" "$work/failures.md" ||
   { cat "$work/failures.md"; fail "random's failures miscounted from gzipped records"; }
-if python3 "$src/deploy/failure-table.py" "x=$work/none" > "$work/bad.log" 2>&1; then fail "a missing folder was accepted"; fi
+if qsa failure-table "x=$work/none" > "$work/bad.log" 2>&1; then fail "a missing folder was accepted"; fi
 grep -q "$work/none/episodes.csv does not exist" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear failure-table error"; }
-if python3 "$src/deploy/failure-table.py" > "$work/bad.log" 2>&1; then fail "failure-table.py ran without arguments"; fi
-grep -q "^usage: deploy/failure-table.py LABEL=EVAL_DIR" "$work/bad.log" || { cat "$work/bad.log"; fail "no usage line"; }
+if qsa failure-table > "$work/bad.log" 2>&1; then fail "failure-table ran without arguments"; fi
+grep -q "^usage: qs-analysis failure-table .*LABEL=EVAL_DIR" "$work/bad.log" || { cat "$work/bad.log"; fail "no usage line"; }
 
-# deploy/entropy-milestones.py: its H_mu < 0.05 column is the median of qs-eval's success_step (the
+# qs-analysis entropy-milestones: its H_mu < 0.05 column is the median of qs-eval's success_step (the
 # episodes that succeeded), random reaches no threshold at all, and bad thresholds are refused.
 greedy_dir="$study/full/eval/full-1M-sampled-multi-room"
 successes=$(awk -F, 'NR > 1 && $2 == 1 { print $3 }' "$greedy_dir/episodes.csv" | sort -n)
 n_success=$(wc -l <<<"$successes")
 median=$(awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }' <<<"$successes")
-python3 "$src/deploy/entropy-milestones.py" "greedy=$greedy_dir" \
+qsa entropy-milestones "greedy=$greedy_dir" \
   "random=$study/no-depth/eval/no-depth-1M-sampled-multi-room" > "$work/milestones.md" ||
-  { cat "$work/milestones.md"; fail "entropy-milestones.py failed"; }
+  { cat "$work/milestones.md"; fail "entropy-milestones failed"; }
 grep -q "^| greedy | .* | $median ($n_success of 6) | [0-9.]* ($n_success of 6) |$" "$work/milestones.md" ||
   { cat "$work/milestones.md"; fail "the 0.05 milestone is not the median success step $median of $n_success"; }
 grep -q "^| random | .* | — (0 of 6) | — (0 of 6) |$" "$work/milestones.md" ||
   { cat "$work/milestones.md"; fail "random reached the success level"; }
-if python3 "$src/deploy/entropy-milestones.py" --thresholds 0.1,1.5 "g=$greedy_dir" > "$work/bad.log" 2>&1; then
+if qsa entropy-milestones --thresholds 0.1,1.5 "g=$greedy_dir" > "$work/bad.log" 2>&1; then
   fail "a threshold above 1 bit was accepted"
 fi
 grep -q "thresholds 0.1,1.5: give two or more distinct values between 0 and 1" "$work/bad.log" ||
   { cat "$work/bad.log"; fail "unclear threshold error"; }
-if python3 "$src/deploy/entropy-milestones.py" "g=$work/none" > "$work/bad.log" 2>&1; then fail "a missing folder was accepted"; fi
+if qsa entropy-milestones "g=$work/none" > "$work/bad.log" 2>&1; then fail "a missing folder was accepted"; fi
 grep -q "^entropy-milestones: $work/none/episodes.csv does not exist$" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear missing-folder error"; }
 [ "$(wc -l < "$work/bad.log")" = 1 ] || { cat "$work/bad.log"; fail "a table was begun before the error"; }
 

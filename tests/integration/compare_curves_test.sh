@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# deploy/compare-curves.py on made-up curves whose answers are known: the windowed means, the
-# training episode length (--lengths: env steps per episode that ended, with the steps of updates
-# in which none ended counted and a continuation's first line, whose update size is unknown, left
-# out), the last line of an update that a resumed run wrote twice, '-' for a curve without episode
-# counts, the plot, and the error for an argument that is not NAME=CURVE.
+# qs-analysis compare-curves (deploy/analysis) on made-up curves whose answers are known: the
+# windowed means, the training episode length (--lengths: env steps per episode that ended, with the
+# steps of updates in which none ended counted and a continuation's first line, whose update size is
+# unknown, left out), the last line of an update that a resumed run wrote twice, '-' for a curve
+# without episode counts, the plot, and the error for an argument that is not NAME=CURVE.
 #   compare_curves_test.sh SOURCE_DIR
 set -euo pipefail
 src=$1
@@ -12,13 +12,16 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 # Updates of 8192 env steps. 1-10: 32 episodes of 512 steps end at every other update (none at
 # odd ones); 11-20: 32 episodes of 256 steps per update, return 1; then updates 16-20 again, as a
-# run resumed from update 15 writes them: 64 episodes of 128 steps, return 5.
+# run resumed from update 15 writes them: 64 episodes of 128 steps, return 5. The lines are in
+# metrics.jsonl's format (learner/service/metrics_log.h): 64-bit integers as strings, the episode
+# stats nested under "episodes".
 python3 - "$work" <<'PY'
 import json, sys
 work = sys.argv[1]
 def line(u, episodes, ret):
-    return json.dumps({"update": u, "env_steps": 8192 * u, "episodes": episodes, "mean_return": ret,
-                       "success_rate": 0.5, "mean_final_entropy": 0.1}) + "\n"
+    return json.dumps({"update": str(u), "env_steps": str(8192 * u),
+                       "episodes": {"episodes": episodes, "mean_return": ret, "success_rate": 0.5,
+                                    "mean_final_entropy": 0.1}}) + "\n"
 run = [line(u, 0 if u % 2 else 32, 1.0) for u in range(1, 11)] + [line(u, 32, 1.0) for u in range(11, 21)]
 run += [line(u, 64, 5.0) for u in range(16, 21)]
 open(f"{work}/run.jsonl", "w").writelines(run)
@@ -27,9 +30,9 @@ with open(f"{work}/counts-less.csv", "w") as f:
     f.write("# a curve without episode counts\nupdate,env_steps,mean_return,success_rate,mean_final_entropy\n")
     f.writelines(f"{u},{8192 * u},2.0,0.25,0.2\n" for u in range(1, 21))
 PY
-cc() { python3 "$src/deploy/compare-curves.py" "$@"; }
+cc() { python3 "$src/deploy/analysis/qs-analysis" compare-curves "$@"; }
 cc --lengths --window 40000 --at 40960,106496,147456 run="$work/run.jsonl" continued="$work/continued.jsonl" \
-  flat="$work/counts-less.csv" > "$work/table.md" || { cat "$work/table.md"; fail "compare-curves.py failed"; }
+  flat="$work/counts-less.csv" > "$work/table.md" || { cat "$work/table.md"; fail "compare-curves failed"; }
 cat "$work/table.md"
 grep -q "^| env steps | run: return / success / H_mu / episode length | continued: .* | flat: .* |$" "$work/table.md" ||
   fail "no header with the episode length"

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# deploy/world-calibration.py and deploy/flight-profile.py:
+# qs-analysis world-calibration and flight-profile (deploy/analysis):
 #  - the distance on made-up evaluations with known answers: the thesis's own figures give D = 0,
 #    one figure moved by exactly 2 of the thesis's standard errors gives D = 2 and names it;
 #  - real qs-eval runs of two points (2 episodes each), read back instead of run again;
-#  - a step trace of the random policy, whose invalid moves flight-profile.py counts by what
+#  - a step trace of the random policy, whose invalid moves flight-profile counts by what
 #    they hit, as many as qs-eval counted;
 #  - the errors: seeds 1-200, a bad point, no qs-eval, a folder without steps.csv.
 #   world_calibration_test.sh SOURCE_DIR BIN_DIR
@@ -13,7 +13,8 @@ bin=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-cal() { python3 "$src/deploy/world-calibration.py" --bin "$bin" "$@"; }
+qsa() { python3 "$src/deploy/analysis/qs-analysis" "$@"; }
+cal() { qsa world-calibration --bin "$bin" "$@"; }
 
 # 1. Known answers: summaries made from the thesis's rows (docs/reference/thesis_results.csv).
 python3 - "$src" "$work" <<'PY'
@@ -41,7 +42,7 @@ for name, shift in (("thesis", 0.0), ("moved", 2.0)):
             json.dump(summary(s, m, shift), open(f"{d}/summary.json", "w"))
 PY
 cal --episodes 200 --out "$work/known" thesis moved > "$work/known.md" 2> "$work/known.err" ||
-  { cat "$work/known.md" "$work/known.err"; fail "world-calibration.py failed on made-up summaries"; }
+  { cat "$work/known.md" "$work/known.err"; fail "world-calibration failed on made-up summaries"; }
 cat "$work/known.md"
 [[ ! -s "$work/known.err" ]] || { cat "$work/known.err"; fail "it ran qs-eval although every summary was there"; }
 grep -q "^| thesis | 0.0 | 15 | " "$work/known.md" || fail "the thesis's own figures are not at D = 0 over 15 figures"
@@ -52,7 +53,7 @@ grep -q "^moved: .*multi-room greedy residual .* (2.0)" "$work/known/calibration
 
 # 2. Real evaluations, 2 episodes per method and scenario; the second call reads them back.
 cal --episodes 2 --seed-base 50001 --out "$work/real" defaults "narrow:scenario.door_width=1.0" \
-  > "$work/real.md" 2> "$work/real.err" || { cat "$work/real.err"; fail "world-calibration.py failed"; }
+  > "$work/real.md" 2> "$work/real.err" || { cat "$work/real.err"; fail "world-calibration failed"; }
 [[ $(grep -c "world-calibration: " "$work/real.err") -eq 12 ]] || { cat "$work/real.err"; fail "not 2 x 6 evaluations"; }
 grep -q "^| defaults | [0-9.]* | " "$work/real.md" || fail "no defaults row"
 grep -q "^| narrow (\`scenario.door_width=1.0\`) | [0-9.]* | " "$work/real.md" || fail "no row for the override"
@@ -68,14 +69,14 @@ expect_error() {
 }
 expect_error "seeds 1-200 are the evaluation worlds" cal --episodes 10 --seed-base 195 --out "$work/x" defaults
 expect_error "is not key=value" cal --out "$work/x" "bad:scenario.door_width"
-expect_error "no qs-eval there" python3 "$src/deploy/world-calibration.py" --bin "$work/nowhere" --out "$work/x" defaults
+expect_error "no qs-eval there" qsa world-calibration --bin "$work/nowhere" --out "$work/x" defaults
 
-# 4. A step trace: random takes invalid moves; flight-profile.py counts all of them.
+# 4. A step trace: random takes invalid moves; flight-profile counts all of them.
 "$bin/qs-eval" --policy random --scenario single-room --episodes 2 --seed-base 50001 --threads 2 --media 0 \
   --no-plots --trace --out "$work/trace" > /dev/null
 steps="$work/trace/random-single-room/steps.csv"
 [[ $(($(wc -l < "$steps") - 1)) -eq 1024 ]] || fail "steps.csv has not 2 x 512 steps"
-python3 "$src/deploy/flight-profile.py" --every 128 random="$work/trace/random-single-room" > "$work/profile.md"
+qsa flight-profile --every 128 random="$work/trace/random-single-room" > "$work/profile.md"
 cat "$work/profile.md"
 invalid=$(python3 -c "import json; print(json.load(open('$work/trace/random-single-room/summary.json'))['invalid_actions']['mean'])")
 python3 - "$work/profile.md" "$invalid" <<'PY'
@@ -91,6 +92,6 @@ assert re.search(r"^\| step \| 1 \| 128 \| 256 \| 384 \| 512 \|$", text, re.M), 
 PY
 expect_error "no steps (was the evaluation run with --trace?)" bash -c \
   "printf 'seed,t,action,invalid,x,y,z,yaw,hit\n' > '$work/trace/random-single-room/steps.csv' &&
-   python3 '$src/deploy/flight-profile.py' r='$work/trace/random-single-room'"
-expect_error "does not exist" python3 "$src/deploy/flight-profile.py" r="$work/missing"
+   python3 '$src/deploy/analysis/qs-analysis' flight-profile r='$work/trace/random-single-room'"
+expect_error "does not exist" qsa flight-profile r="$work/missing"
 echo "world calibration and flight profile: ok"

@@ -12,8 +12,8 @@ value loss, entropy bonus, gradient clipping, the config's defaults (proto/confi
 PpoConfig) but a shorter horizon. Sequence minibatches are whole rollouts of a subset of the
 envs, the LSTM state reset where an episode began. Truncated episodes bootstrap from the value
 of info["final_obs"] (the vector env resets in the same step). One CSV row per update with the
-columns of qs-train's metrics (deploy/compare-curves.py reads it); the episode means are over
-the episodes that ended in the update (nan, and episodes 0, where none did).
+columns of qs-train's metrics (deploy/analysis/qs-analysis compare-curves reads it); the episode
+means are over the episodes that ended in the update (nan, and episodes 0, where none did).
 """
 import argparse
 import csv

@@ -1,8 +1,5 @@
-#!/usr/bin/env python3
 """Writes the ablation study's tables (the thesis's Tables 5.2-5.5 layout, the thesis beside ours)
 and checks its three qualitative findings, each with a one-sided test, from a campaign's results.
-
-  deploy/ablation-tables.py [--study models/ablations] [--bin build/release/bin] [--out FILE]
 
 The study folder is what deploy/campaign.sh wrote: <row>/eval/<row>-<budget>-<mode>-multi-room/
 (qs-eval's summary.json and episodes.csv) for each row, and compare-<mode>/tests.csv (every row
@@ -11,19 +8,20 @@ findings' tests that are not against the full policy (depth against each other a
 policy's invalid actions against each entropy-map ablation's) are run with `qs-eval compare`, the
 one implementation of the tests, into a temporary folder. Writes FILE (default
 <study>/README.md) whole, and prints where. The thesis's figures are read from this repository's
-docs/reference/. Standard library only.
+docs/reference/.
 """
-import argparse
-import csv
 import glob
-import json
 import math
 import os
 import subprocess
 import tempfile
 
-THESIS = "docs/reference/thesis_results.csv"
-THESIS_TESTS = "docs/reference/thesis_ablation_tests.csv"
+from . import records
+from .errors import InputError
+from .fmt import mean_std, thesis_mean_std
+
+NAME = "ablation-tables"
+SUMMARY = "the ablation study's tables (thesis Tables 5.2-5.5) and its findings, tested"
 MODES = ("sampled", "argmax")
 # Preset name -> (thesis method name, row label); Table 5.2 is the observation rows, 5.4 the reward rows.
 ROWS = {
@@ -38,12 +36,24 @@ ROWS = {
 OBSERVATION = ["full", "no-local-map", "no-entropy-maps", "no-depth", "no-action-vector"]
 REWARD = ["full", "no-time-penalty", "no-collision-penalty"]
 ENTROPY_MAP_ROWS = ["no-local-map", "no-entropy-maps"]
+TEST_COLUMNS = ("success_p", "steps_to_success_p", "residual_entropy_p", "invalid_actions_p")
 ALPHA = 0.05
 
 
-def read_csv(path):
-    with open(path) as f:
-        return list(csv.reader(line for line in f if not line.startswith("#")))
+def add_arguments(ap):
+    ap.add_argument("--study", default="models/ablations", help="the campaign's results folder (default %(default)s)")
+    ap.add_argument("--bin", default="build/release/bin", help="where qs-eval is (default %(default)s)")
+    ap.add_argument("--out", default=None, metavar="FILE", help="the file to write (default STUDY/README.md)")
+
+
+def read_tests(path):
+    """qs-eval compare's tests.csv: [(method, {column_p: p})], one per row after the reference."""
+    out = []
+    for n, r in records.read_csv(path):
+        if "method" not in r:
+            raise InputError(f"{path}: no column method")
+        out.append((r["method"], {k: records.number(v, f"{path}:{n}", k) for k, v in r.items() if k.endswith("_p")}))
+    return out
 
 
 def eval_dir(study, row, mode):
@@ -58,14 +68,6 @@ def p_text(p):
     return f"**{text}**" if p >= ALPHA else text  # bold: not significant, as the thesis marks them
 
 
-def mean_std(d, digits):
-    if not d or d.get("n", 0) == 0:
-        return "—"
-    if d["n"] == 1:
-        return f"{d['mean']:.{digits}f} (1 success)"
-    return f"{d['mean']:.{digits}f} ± {d['std']:.{digits}f}"
-
-
 class Compare:
     """One-sided tests through `qs-eval compare REF OTHER`: H1 is that OTHER is worse than REF."""
 
@@ -75,11 +77,17 @@ class Compare:
     def worse(self, ref_dir, other_dir):
         self.n += 1
         out = os.path.join(self.tmp, str(self.n))
-        subprocess.run([self.binary, "compare", ref_dir, other_dir, "--out", out, "--no-plots"], check=True,
-                       stdout=subprocess.DEVNULL)
-        rows = read_csv(os.path.join(out, "tests.csv"))
-        header, values = rows[0], rows[1]
-        return {k: float(v) for k, v in zip(header, values) if k.endswith("_p")}
+        cmd = [self.binary, "compare", ref_dir, other_dir, "--out", out, "--no-plots"]
+        try:
+            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        except FileNotFoundError:
+            raise InputError(f"{self.binary} does not exist (--bin: where qs-eval is)") from None
+        except subprocess.CalledProcessError as e:
+            raise InputError(f"{' '.join(cmd)} failed (exit {e.returncode})") from None
+        rows = read_tests(os.path.join(out, "tests.csv"))
+        if not rows:
+            raise InputError(f"{' '.join(cmd)} wrote no test row")
+        return rows[0][1]
 
 
 def metrics_table(summaries, thesis, rows):
@@ -91,10 +99,12 @@ def metrics_table(summaries, thesis, rows):
             s = summaries.get((row, mode))
             t = thesis[ROWS[row][0]]
             ours = ("not trained yet | | | |" if s is None else
-                    f"{s['success_rate_mid']:.2f} / {s['success_rate_end']:.2f} | {mean_std(s['steps_to_success'], 1)} | "
-                    f"{mean_std(s['residual_entropy'], 4)} | {mean_std(s['invalid_actions'], 1)} |")
-            theirs = (f"{t[3]} / {t[4]} | {t[5]} ± {t[6]} | {t[7]} ± {t[8]} | {t[9]} ± {t[10]} |" if mode == "sampled"
-                      else "| | | |")
+                    f"{s['success_rate_mid']:.2f} / {s['success_rate_end']:.2f} | "
+                    f"{mean_std(s['steps_to_success'], 1)} | {mean_std(s['residual_entropy'], 4, 'episode')} | "
+                    f"{mean_std(s['invalid_actions'], 1, 'episode')} |")
+            theirs = (f"{t['success_t256']} / {t['success_t512']} | {thesis_mean_std(t, 'steps_to_success')} | "
+                      f"{thesis_mean_std(t, 'residual_entropy')} | {thesis_mean_std(t, 'invalid_actions')} |"
+                      if mode == "sampled" else "| | | |")
             lines.append(f"| {ROWS[row][1]} | {mode} | {ours} {theirs}")
     return "\n".join(lines)
 
@@ -107,10 +117,8 @@ def tests_table(tests, thesis_tests, rows):
         for row in rows[1:]:
             p = tests.get((row, mode))
             t = thesis_tests[ROWS[row][0]]
-            theirs = ", ".join(p_text(float(v)) for v in t[2:6]) if mode == "sampled" else ""
-            ours = ("not trained yet | | | |" if p is None else
-                    " | ".join(p_text(p[k]) for k in ("success_p", "steps_to_success_p", "residual_entropy_p",
-                                                       "invalid_actions_p")) + " |")
+            theirs = ", ".join(p_text(float(t[k])) for k in TEST_COLUMNS) if mode == "sampled" else ""
+            ours = ("not trained yet | | | |" if p is None else " | ".join(p_text(p[k]) for k in TEST_COLUMNS) + " |")
             lines.append(f"| {ROWS[row][1]} | {mode} | {ours} {theirs} |")
     return "\n".join(lines)
 
@@ -155,16 +163,10 @@ def findings(summaries, tests, dirs, compare, mode):
     return out
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--study", default="models/ablations")
-    ap.add_argument("--bin", default="build/release/bin")
-    ap.add_argument("--out", default=None)
-    a = ap.parse_args()
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # the repository: the thesis's figures
+def run(a):
     out = a.out or os.path.join(a.study, "README.md")
-    thesis = {r[2]: r for r in read_csv(os.path.join(root, THESIS)) if r[0] in ("5.2", "5.4")}
-    thesis_tests = {r[1]: r for r in read_csv(os.path.join(root, THESIS_TESTS))}
+    thesis = {r["method"]: r for r in records.read_thesis(records.THESIS_RESULTS) if r["table"] in ("5.2", "5.4")}
+    thesis_tests = {r["method"]: r for r in records.read_thesis(records.THESIS_TESTS)}
 
     summaries, dirs, tests = {}, {}, {}
     for mode in MODES:
@@ -172,20 +174,19 @@ def main():
             d = eval_dir(a.study, row, mode)
             if d:
                 dirs[(row, mode)] = d
-                summaries[(row, mode)] = json.load(open(os.path.join(d, "summary.json")))
+                summaries[(row, mode)] = records.read_summary(os.path.join(d, "summary.json"))
         path = os.path.join(a.study, f"compare-{mode}", "tests.csv")
         if os.path.exists(path):
-            rows = read_csv(path)
-            for r in rows[1:]:
-                rec = dict(zip(rows[0], r))
-                row = next((n for n in ROWS if (n, mode) in summaries and summaries[(n, mode)]["method"] == rec["method"]), None)
+            for method, p in read_tests(path):
+                row = next((n for n in ROWS if (n, mode) in summaries and summaries[(n, mode)]["method"] == method),
+                           None)
                 if row:
-                    tests[(row, mode)] = {k: float(v) for k, v in rec.items() if k.endswith("_p")}
+                    tests[(row, mode)] = p
     if ("full", "sampled") not in summaries:
-        raise SystemExit(f"ablation-tables: {a.study}/full/eval has no sampled multi-room evaluation")
+        raise InputError(f"{a.study}/full/eval has no sampled multi-room evaluation")
     for key in summaries:
         if key[0] != "full" and key not in tests:
-            raise SystemExit(f"ablation-tables: {a.study}/compare-{key[1]}/tests.csv has no row for {key[0]}; "
+            raise InputError(f"{a.study}/compare-{key[1]}/tests.csv has no row for {key[0]}; "
                              "run the campaign again to redo the comparison")
 
     # eval/<row>-<budget>-<mode>-multi-room: the budget label the campaign gave (e.g. 1M)
@@ -193,7 +194,7 @@ def main():
     text = [
         "# The ablation study at a matched budget (generated)",
         "",
-        "Written by `deploy/ablation-tables.py` from this folder's evaluations; do not edit by hand.",
+        "Written by `deploy/analysis/qs-analysis ablation-tables` from this folder's evaluations; do not edit by hand.",
         f"Every row was trained for the same budget ({budget} env steps) on multi-room and evaluated on "
         "the 200 evaluation worlds (seeds 1–200, 512 steps); the thesis's rows are its 10 M-step policies. "
         "Tests are one-sided (H1: the ablation is worse than the full policy); **bold**: not significant at 0.05. "
@@ -233,7 +234,3 @@ def main():
     with open(out, "w") as f:
         f.write("\n".join(text) + "\n")
     print(f"wrote {out}")
-
-
-if __name__ == "__main__":
-    main()

@@ -1,11 +1,7 @@
-#!/usr/bin/env python3
 """The worlds against the thesis's policy-free rows (Table 5.1's greedy and random baselines in
 single-room, multi-room and varying-doorway): evaluates each setting of the world generator and
 sensor with qs-eval on calibration seeds, and ranks the settings by one distance to the thesis
 (docs/worlds.md, "Calibration").
-
-  deploy/world-calibration.py [--episodes 48] [--seed-base 50001] [--threads 2] [--out runs/calibration]
-                              [--bin build/release/bin] POINT [POINT ...]
 
   POINT  NAME, or NAME:key=value,key=value with qs-eval --set overrides (e.g.
          boxes1-2:scenario.box_size_min=1.0,scenario.box_size_max=2.0); "defaults" has none.
@@ -23,20 +19,31 @@ Steps to success counts only where both sides have at least 2 successes. The uni
 our episode count, so D of a 48-episode point carries our own sampling noise as well (about 1 se of
 ours per figure, which at 48 episodes is 2 of the thesis's): compare points at equal episodes.
 
-Seeds 1-200 are the evaluation worlds: --seed-base must keep the sweep off them. Standard library only.
+Seeds 1-200 are the evaluation worlds: --seed-base must keep the sweep off them.
 """
-import argparse
-import json
 import math
 import os
 import subprocess
 import sys
 
-from eval_records import read_thesis_table
+from . import records
+from .errors import InputError
 
+NAME = "world-calibration"
+SUMMARY = "ranks world-generator settings by their distance to the thesis's baseline rows"
 SCENARIOS = ["single-room", "multi-room", "varying-doorway"]
 THESIS_EPISODES = 200
 EVAL_WORLDS = range(1, 201)
+
+
+def add_arguments(ap):
+    ap.add_argument("--episodes", type=int, default=48)
+    ap.add_argument("--seed-base", type=int, default=50001)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--out", default="runs/calibration")
+    ap.add_argument("--bin", default="build/release/bin")
+    ap.add_argument("--thesis", default=records.THESIS_RESULTS)
+    ap.add_argument("points", nargs="+", metavar="POINT")
 
 
 def parse_point(spec):
@@ -63,9 +70,8 @@ def evaluate(args, name, overrides, method, scenario):
         print(f"world-calibration: {name}: {method} {scenario}", file=sys.stderr, flush=True)
         done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         if done.returncode != 0:
-            sys.exit(f"world-calibration: {' '.join(cmd)} failed: {done.stderr.strip().splitlines()[-1:]}")
-    with open(summary) as f:
-        return json.load(f)
+            raise InputError(f"{' '.join(cmd)} failed: {done.stderr.strip().splitlines()[-1:]}")
+    return records.read_summary(summary)
 
 
 def rate_se(p):
@@ -99,7 +105,8 @@ def terms(thesis, ours):
 
 def table(results, episodes, seed_base):
     lines = [f"Calibration: {episodes} episodes per evaluation, seeds {seed_base}-{seed_base + episodes - 1}; "
-             "D = sum of |ours - thesis| / thesis s.e. over the figures (deploy/world-calibration.py).", "",
+             "D = sum of |ours - thesis| / thesis s.e. over the figures "
+             "(deploy/analysis/qs-analysis world-calibration).", "",
              "| point | D | figures | largest term | " + " | ".join(
                  f"{s} greedy s256 / s512 / steps / residual | {s} random residual" for s in SCENARIOS) + " |",
              "|---|---:|---:|---|" + "---|---:|" * len(SCENARIOS)]
@@ -119,17 +126,8 @@ def table(results, episodes, seed_base):
     return lines
 
 
-def main():
-    ap = argparse.ArgumentParser(prog="deploy/world-calibration.py", description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=48)
-    ap.add_argument("--seed-base", type=int, default=50001)
-    ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--out", default="runs/calibration")
-    ap.add_argument("--bin", default="build/release/bin")
-    ap.add_argument("--thesis", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs",
-                                                      "reference", "thesis_results.csv"))
-    ap.add_argument("points", nargs="+", metavar="POINT")
-    args = ap.parse_args()
+def run(args):
+    ap = args.parser
     if args.episodes < 1:
         ap.error(f"--episodes {args.episodes}: must be >= 1")
     if any(seed in EVAL_WORLDS for seed in range(args.seed_base, args.seed_base + args.episodes)):
@@ -140,7 +138,7 @@ def main():
         ap.error(str(e))
     if not os.access(os.path.join(args.bin, "qs-eval"), os.X_OK):
         ap.error(f"--bin {args.bin}: no qs-eval there (build it: cmake --build --preset release --target qs-eval)")
-    thesis = read_thesis_table(args.thesis)
+    thesis = records.thesis_figures(args.thesis)
     results = []
     for name, overrides in points:
         ours = {(m, s): evaluate(args, name, overrides, m, s) for s in SCENARIOS for m in ("greedy", "random")}
@@ -152,7 +150,3 @@ def main():
         f.write(text + "\n\n")
         for name, overrides, ts, _ in results:
             f.write(f"{name}: " + "; ".join(f"{t[0]} {t[1]:.4g} vs {t[2]:.4g} ({t[3]:.1f})" for t in ts) + "\n")
-
-
-if __name__ == "__main__":
-    main()

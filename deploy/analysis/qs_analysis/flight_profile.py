@@ -1,23 +1,25 @@
-#!/usr/bin/env python3
 """Where a policy flies and what its invalid actions run into, from qs-eval --trace's steps.csv
 (docs/evaluation.md, "Step traces"). For each evaluation folder it prints two markdown tables:
 
   invalid actions per episode by what the move hit (floor, ceiling, outer-wall, wall, blocker,
   box) and by action, with the median height of the drone where it was refused;
   the height profile: the median and quartiles of z over the episodes at steps 1, 32, 64, ...
-
-  deploy/flight-profile.py [--every 32] LABEL=EVAL_DIR [LABEL=EVAL_DIR ...]
-
-Standard library only.
 """
-import argparse
 import collections
 import statistics
 
-from eval_records import read_records
+from . import records
 
+NAME = "flight-profile"
+SUMMARY = "invalid actions by what they hit, and the height profile, from qs-eval --trace"
 ACTIONS = ["forward", "up", "down", "yaw-left", "yaw-right", "nothing"]  # enum Action, actor/env/observation.h
 KINDS = ["floor", "ceiling", "outer-wall", "wall", "blocker", "box", "unknown"]
+COLUMNS = ("seed", "t", "action", "invalid", "z", "hit")
+
+
+def add_arguments(ap):
+    ap.add_argument("--every", type=int, default=32, help="step spacing of the height profile (default 32)")
+    ap.add_argument("evaluations", nargs="+", metavar="LABEL=EVAL_DIR")
 
 
 def quartiles(values):
@@ -64,26 +66,18 @@ def height_table(label, rows, every):
     return lines
 
 
-def main():
-    parser = argparse.ArgumentParser(prog="deploy/flight-profile.py", description=__doc__.splitlines()[0])
-    parser.add_argument("--every", type=int, default=32, help="step spacing of the height profile (default 32)")
-    parser.add_argument("evaluations", nargs="+", metavar="LABEL=EVAL_DIR")
-    args = parser.parse_args()
+def run(args):
     if args.every < 1:
-        parser.error(f"--every {args.every}: must be >= 1")
+        args.parser.error(f"--every {args.every}: must be >= 1")
     for spec in args.evaluations:
         label, sep, folder = spec.partition("=")
         if not sep or not label or not folder:
-            parser.error(f"{spec}: expected LABEL=EVAL_DIR")
-        rows = read_records(folder, "steps.csv", "flight-profile.py")
+            args.parser.error(f"{spec}: expected LABEL=EVAL_DIR")
+        rows = records.read_records(folder, "steps.csv", COLUMNS)
         if not rows:
-            parser.error(f"{folder}/steps.csv: no steps (was the evaluation run with --trace?)")
+            args.parser.error(f"{folder}/steps.csv: no steps (was the evaluation run with --trace?)")
         episodes = len({r["seed"] for r in rows})
         print("\n".join(invalid_table(label, rows, episodes)))
         print()
         print("\n".join(height_table(label, rows, args.every)))
         print()
-
-
-if __name__ == "__main__":
-    main()

@@ -1,0 +1,98 @@
+"""qs-analysis ablation-tables on a made-up study (the full policy, the local-map and the depth
+rows, sampled only) with a stand-in qs-eval compare: the tables beside the thesis's, the findings
+as the made-up tests say, the rows not trained yet, and the errors of an incomplete study."""
+import json
+import stat
+import sys
+
+import pytest
+
+# qs-eval compare REF OTHER --out OUT: p-values made up from the two folders' rows.
+STAND_IN = """#!{python}
+import os, sys
+ref, other, out = sys.argv[2], sys.argv[3], sys.argv[sys.argv.index("--out") + 1]
+p = {{("no-local-map", "no-depth"): "0.001,0.5,0.002,0.9", ("no-local-map", "full"): "1,1,1,0.2"}}
+os.makedirs(out)
+key = tuple(os.path.basename(d).split("-1M-")[0] for d in (ref, other))
+open(os.path.join(out, "tests.csv"), "w").write(
+    "scenario,reference,method,success_p,steps_to_success_p,residual_entropy_p,invalid_actions_p\\n"
+    "multi-room,a,b," + p[key] + "\\n")
+"""
+
+
+def stat_(mean, std, n):
+    return {"mean": mean, "std": std, "n": n}
+
+
+@pytest.fixture
+def study(tmp_path):
+    s = tmp_path / "study"
+    rows = {"full": (0.5, 0.9, stat_(250.0, 40.0, 180), 4.0), "no-local-map": (0.4, 0.8, stat_(260.0, 50.0, 160), 2.0),
+            "no-depth": (0.0, 0.01, stat_(300.0, 0.0, 1), 9.0)}
+    for row, (mid, end, steps, invalid) in rows.items():
+        d = s / row / "eval" / f"{row}-1M-sampled-multi-room"
+        d.mkdir(parents=True)
+        (d / "summary.json").write_text(json.dumps({
+            "method": f"{row}-1M-sampled", "scenario": "multi-room", "success_rate_mid": mid, "success_rate_end": end,
+            "steps_to_success": steps, "residual_entropy": stat_(0.05, 0.01, 200),
+            "invalid_actions": stat_(invalid, 1.0, 200)}))
+    (s / "compare-sampled").mkdir()
+    (s / "compare-sampled" / "tests.csv").write_text(
+        "scenario,reference,method,success_p,steps_to_success_p,residual_entropy_p,invalid_actions_p,same_seeds\n"
+        "multi-room,full-1M-sampled,no-local-map-1M-sampled,0.04,0.01,0.3,1e-5,1\n"
+        "multi-room,full-1M-sampled,no-depth-1M-sampled,1e-9,nan,2e-4,0.5,1\n")
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    (bin_dir / "qs-eval").write_text(STAND_IN.format(python=sys.executable))
+    (bin_dir / "qs-eval").chmod(stat.S_IRWXU)
+    return s
+
+
+def tables(qs_analysis, study):
+    return qs_analysis("ablation-tables", "--study", study, "--bin", study.parent / "bin")
+
+
+def test_the_tables_and_findings(qs_analysis, study):
+    done = tables(qs_analysis, study)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == f"wrote {study}/README.md\n"
+    text = (study / "README.md").read_text().splitlines()
+    assert "Every row was trained for the same budget (1M env steps)" in text[3]
+    assert ("| full policy | sampled | 0.50 / 0.90 | 250.0 ± 40.0 | 0.0500 ± 0.0100 | 4.0 ± 1.0 | "
+            "0.61 / 0.97 | 246.9 ± 48.8 | 0.0192 ± 0.0635 | 0.9 ± 9.4 |") in text
+    assert ("| depth image removed | sampled | 0.00 / 0.01 | 300.0 (1 success) | 0.0500 ± 0.0100 | 9.0 ± 1.0 | "
+            "0.04 / 0.16 | 309.1 ± 71.3 | 0.1709 ± 0.1385 | 2.6 ± 2.6 |") in text
+    assert ("| both entropy maps removed | sampled | not trained yet | | | | "
+            "0.22 / 0.83 | 315.1 ± 78.3 | 0.0361 ± 0.0398 | 0.3 ± 0.7 |") in text
+    assert "| local entropy map removed | argmax | not trained yet | | | | | | | |" in text
+    # Table 5.3: ours from compare-sampled/tests.csv (bold: not significant), the thesis's beside.
+    assert ("| depth image removed | sampled | 1.00e-09 | n/a | 2.00e-04 | **0.5** | "
+            "2.98e-32, 1.20e-06, 1.17e-60, 5.48e-39 |") in text
+    assert ("| sampled | the depth ablation is the worst on success and on residual entropy | yes | "
+            "against no-local-map: success p = 0.001, residual p = 0.002 |") in text
+    assert ("| sampled | every ablation needs more steps to success than the full policy | **no** | "
+            "no-local-map: p = 0.01 (260.0 steps, 160 successes); no-depth: p = n/a (300.0 steps, 1 success) |") in text
+    assert ("| sampled | the entropy-map ablations take fewer invalid actions than the full policy | **no** | "
+            "no-local-map: 2.0 against 4.0, p = **0.2** |") in text
+    assert text[-1] == "Rows not trained yet: no-entropy-maps, no-action-vector, no-time-penalty, no-collision-penalty."
+
+
+def test_an_incomplete_study_is_refused_by_name(qs_analysis, study):
+    tests = study / "compare-sampled" / "tests.csv"
+    tests.write_text("".join(line for line in tests.read_text().splitlines(True) if "no-depth" not in line))
+    done = tables(qs_analysis, study)
+    assert done.returncode == 1
+    assert done.stderr == (f"ablation-tables: {study}/compare-sampled/tests.csv has no row for no-depth; "
+                           "run the campaign again to redo the comparison\n")
+    for d in (study / "full" / "eval").iterdir():
+        (d / "summary.json").unlink()
+        d.rmdir()
+    done = tables(qs_analysis, study)
+    assert done.returncode == 1
+    assert done.stderr == f"ablation-tables: {study}/full/eval has no sampled multi-room evaluation\n"
+
+
+def test_no_qs_eval(qs_analysis, study, tmp_path):
+    done = qs_analysis("ablation-tables", "--study", study, "--bin", tmp_path / "nowhere")
+    assert done.returncode == 1
+    assert done.stderr == f"ablation-tables: {tmp_path}/nowhere/qs-eval does not exist (--bin: where qs-eval is)\n"
