@@ -24,8 +24,8 @@ def test_each_command_has_help(qs_analysis, command):
 
 def test_no_command_or_an_unknown_one_is_a_usage_error(qs_analysis):
     assert qs_analysis().returncode == 2
-    done = qs_analysis("plot-training")
-    assert done.returncode == 2 and "invalid choice: 'plot-training'" in done.stderr
+    done = qs_analysis("plot-curves")
+    assert done.returncode == 2 and "invalid choice: 'plot-curves'" in done.stderr
 
 
 def test_runs_from_any_folder_by_its_shebang(tmp_path, entry_point):

@@ -88,7 +88,7 @@ def test_summary_keys_it_lacks_are_named(tmp_path):
         records.read_summary(str(path))
 
 
-def test_eval_records_plain_or_gzipped(tmp_path):
+def test_evaluation_csv_files_plain_or_gzipped(tmp_path):
     (tmp_path / "a").mkdir()
     (tmp_path / "a" / "episodes.csv").write_text("seed,success\n1,1\n2,0\n")
     (tmp_path / "b").mkdir()
@@ -99,7 +99,7 @@ def test_eval_records_plain_or_gzipped(tmp_path):
     assert records.read_records(str(tmp_path / "b"), "episodes.csv") == [{"seed": "7", "success": "0"}]
 
 
-def test_eval_records_errors(tmp_path):
+def test_evaluation_csv_file_errors(tmp_path):
     with pytest.raises(InputError, match=f"^{tmp_path}/episodes.csv does not exist$"):
         records.read_records(str(tmp_path), "episodes.csv")
     (tmp_path / "episodes.csv").write_text("seed,success\n1,1\n2\n")
