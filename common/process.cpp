@@ -3,9 +3,12 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 
+#include <cerrno>
 #include <cstring>
 
+#include "common/config/text_config.h"
 #include "common/error.h"
 
 extern char** environ;
@@ -53,6 +56,12 @@ pid_t SpawnWithOutput(const std::vector<std::string>& argv, int stdout_fd, int s
   if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdout_fd, 1);
   if (stderr_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stderr_fd, 2);
   return Spawn(argv, &actions);
+}
+
+void SetNiceness(int nice) {
+  RequireRange("--nice", nice, 0, 19);
+  if (nice > 0 && setpriority(PRIO_PROCESS, 0, nice) != 0)
+    throw IoError(std::string("--nice: setpriority failed: ") + std::strerror(errno));
 }
 
 }  // namespace qs

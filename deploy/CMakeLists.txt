@@ -7,13 +7,13 @@ target_link_libraries(qs-bench PRIVATE qs_actor_service qs_learner qs_export)  #
 add_dependencies(qs-bench qs-train)
 
 # In-process training (envs + network + PPO in one process) and qs-train on top of it.
-add_library(qs_train STATIC train/in_process_trainer.cpp train/launcher.cpp)
+add_library(qs_train STATIC train/in_process_trainer.cpp train/launcher.cpp train/validator.cpp)
 target_include_directories(qs_train PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs_train PUBLIC qs_actor_service qs_learner)
 add_executable(qs-train train/qs_train.cpp)
 target_link_libraries(qs-train PRIVATE qs_train)
 # qs-train starts these from its own folder.
-add_dependencies(qs-train qs-learner qs-actor)
+add_dependencies(qs-train qs-learner qs-actor qs-eval)
 
 # qs-monitor: a run's metrics, episodes and heartbeats, live or as JSON lines.
 add_executable(qs-monitor monitor/qs_monitor.cpp)

@@ -64,10 +64,11 @@ label() {
 }
 blabel=$(label "$budget")
 
-# The env steps of the last line of a metrics.jsonl (0 if none).
+# The env steps of the last line of a metrics.jsonl (0 if none; protobuf's JSON quotes 64-bit
+# integers: "env_steps":"3200").
 last_steps() {
   [ -s "$1" ] || { echo 0; return; }
-  tail -n 1 "$1" | sed -n 's/.*"env_steps": *\([0-9]*\).*/\1/p' | { read -r v || true; echo "${v:-0}"; }
+  tail -n 1 "$1" | sed -n 's/.*"env_steps": *"\{0,1\}\([0-9]*\).*/\1/p' | { read -r v || true; echo "${v:-0}"; }
 }
 
 # The scenario preset of a run config file.
@@ -103,8 +104,8 @@ save_state() {
   cp "$run_dir/config.pbtxt" "$dest/config.pbtxt"
   if [ -s "$run_dir/metrics.jsonl" ]; then
     # Lines past what dest already has (a warm start continues the step axis).
-    awk -v after="$prior" 'match($0, /"env_steps": *[0-9]+/) {
-        v = substr($0, RSTART, RLENGTH); sub(/.*: */, "", v); if (v + 0 > after + 0) print }' \
+    awk -v after="$prior" 'match($0, /"env_steps": *"?[0-9]+/) {
+        v = substr($0, RSTART, RLENGTH); sub(/.*: *"?/, "", v); if (v + 0 > after + 0) print }' \
       "$run_dir/metrics.jsonl" >> "$dest/metrics.jsonl"
   fi
   cp "$run_dir/checkpoints/weights.pb" "$dest/weights.pb.tmp" && mv "$dest/weights.pb.tmp" "$dest/weights.pb"

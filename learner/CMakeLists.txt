@@ -8,7 +8,8 @@ add_library(qs_learner STATIC
   ppo/minibatch.cpp
   ppo/ppo_loss.cpp
   ppo/ppo_config.cpp
-  ppo/ppo_updater.cpp)
+  ppo/ppo_updater.cpp
+  ppo/return_scale.cpp)
 target_include_directories(qs_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs_learner PUBLIC qs_common)
 add_subdirectory(service)

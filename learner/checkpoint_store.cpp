@@ -96,6 +96,7 @@ Checkpoint MakeCheckpoint(const PpoUpdater& updater, const RunConfig& run, const
   updater.rng().GetState(s);
   c.mutable_updater_rng()->mutable_s()->Add(s, s + 4);
   if (learner.rng) c.mutable_learner_rng()->mutable_s()->Add(learner.rng->begin(), learner.rng->end());
+  if (run.ppo().normalize_reward()) *c.mutable_return_stats() = updater.return_scale().ToProto();
   *c.mutable_run() = run;
   c.set_wall_time(std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count());
   return c;
@@ -131,6 +132,8 @@ std::string CheckCheckpoint(const Checkpoint& ckpt, const nn::ParamLayout* expec
   if (std::string err = CheckRng(ckpt.updater_rng(), "updater_rng"); !err.empty()) return err;
   if (ckpt.has_learner_rng())
     if (std::string err = CheckRng(ckpt.learner_rng(), "learner_rng"); !err.empty()) return err;
+  if (ckpt.has_return_stats())
+    if (std::string err = ReturnScale::Check(ckpt.return_stats()); !err.empty()) return err;
   if (!ckpt.has_run()) return "no run config";
   return "";
 }
@@ -151,6 +154,8 @@ LearnerState Restore(const Checkpoint& ckpt, PpoUpdater* updater) {
   uint64_t s[4];
   std::copy(ckpt.updater_rng().s().begin(), ckpt.updater_rng().s().end(), s);
   updater->rng().SetState(s);
+  // A checkpoint without them (a run that did not normalise rewards) starts the statistics afresh.
+  updater->return_scale().FromProto(ckpt.has_return_stats() ? ckpt.return_stats() : ReturnStats());
   updater->Restore(ckpt.policy_version(), ckpt.env_steps());
   LearnerState out;
   out.update_count = ckpt.update_count();

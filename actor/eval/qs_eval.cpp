@@ -17,6 +17,7 @@
 #include "common/cli.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
+#include "common/process.h"
 
 namespace qs {
 namespace {
@@ -37,6 +38,7 @@ int Main(int argc, char** argv) {
   cli.AddSwitch("--sample", "network: sample actions from the policy instead of taking the argmax");
   cli.AddFlag("--sample-seed", "S", "network: seed of the sampling streams (one per episode, with its world seed)", "1");
   cli.AddSwitch("--no-plots", "skip the gnuplot figures");
+  cli.AddFlag("--nice", "N", "scheduling niceness, 0..19 (qs-train --eval-every evaluates at 19)", "0");
   cli.AddSwitch("--trace", "also write steps.csv: every step's action, pose and, for an invalid action, what it hit");
   cli.AddRunConfigFlags();
   cli.Parse(argc, argv);
@@ -44,6 +46,7 @@ int Main(int argc, char** argv) {
     std::cout << cli.Usage();
     return 0;
   }
+  SetNiceness(cli.GetInt("--nice"));  // before any evaluation thread exists
   const auto& pos = cli.positional();
   std::vector<std::string> warnings;
   if (!pos.empty()) {

@@ -1,9 +1,7 @@
 // qs-actor: one actor process with K environments; joins a run by id (actor/service/actor_service.h).
 #include <omp.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstring>
 #include <iostream>
 
@@ -11,6 +9,7 @@
 #include "common/cli.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
+#include "common/process.h"
 #include "common/logging.h"
 #include "common/transport/signal_shutdown.h"
 #include "common/transport/transport_config.h"
@@ -47,9 +46,7 @@ int Main(int argc, char** argv) {
   RequireRange("--threads", opt.threads, 1, 256);
   omp_set_num_threads(opt.threads);
   // Before the DDS threads exist, which inherit it (Linux's niceness is per thread).
-  const int nice = cli.GetInt("--nice");
-  RequireRange("--nice", nice, 0, 19);
-  if (nice > 0 && setpriority(PRIO_PROCESS, 0, nice) != 0) throw IoError(std::string("--nice: setpriority failed: ") + std::strerror(errno));
+  SetNiceness(cli.GetInt("--nice"));
   SetupLogging("actor-" + std::to_string(opt.actor_id), cli.Get("--log-level"));
   TransportConfig transport;
   ApplyTransportFlags(cli, &transport);

@@ -19,6 +19,16 @@ void ValidateSeeds(const SeedConfig& s) {
   Require(s.train_base() >= s.eval_base() + s.eval_range(), "seeds.train_base", s.train_base(),
           "must lie above the evaluation range (seeds.eval_base + seeds.eval_range = " +
               std::to_string(s.eval_base() + s.eval_range()) + ")");
+  // The validation worlds lie inside the evaluation range (which is 100000 wide) but clear of the
+  // 200 worlds the thesis's protocol evaluates on, and below the training worlds.
+  RequireRange<uint64_t>("seeds.validation_range", s.validation_range(), 1, 1000000);
+  const uint64_t v0 = s.validation_base(), v1 = v0 + s.validation_range();
+  Require(v0 >= s.eval_base() + kProtocolEpisodes || v1 <= s.eval_base(), "seeds.validation_base", v0,
+          "must not overlap the evaluation worlds " + std::to_string(s.eval_base()) + ".." +
+              std::to_string(s.eval_base() + kProtocolEpisodes - 1));
+  Require(v1 <= s.train_base(), "seeds.validation_base", v0,
+          "+ seeds.validation_range must not reach the training worlds (seeds.train_base = " +
+              std::to_string(s.train_base()) + ")");
 }
 
 namespace {

@@ -4,6 +4,8 @@
 // them accepts, all of them accept.
 #pragma once
 
+#include <cstdint>
+
 #include "proto/config.pb.h"
 
 namespace qs {
@@ -13,8 +15,13 @@ namespace qs {
 // as resolved (ResolveScenario: the preset's fields filled in).
 void ValidateRunConfig(const RunConfig& cfg);
 
+// The thesis's protocol evaluates on the first 200 worlds of the evaluation range (seeds 1-200).
+inline constexpr uint64_t kProtocolEpisodes = 200;
+
 // The seed ranges alone: evaluation seeds [eval_base, eval_base + eval_range) and training seeds
-// from train_base on must not overlap (ConfigError naming seeds.train_base).
+// from train_base on must not overlap (ConfigError naming seeds.train_base); the validation
+// worlds [validation_base, + validation_range) must miss the protocol's 200 evaluation worlds and
+// end at or below train_base (ConfigError naming seeds.validation_base).
 void ValidateSeeds(const SeedConfig& seeds);
 
 }  // namespace qs

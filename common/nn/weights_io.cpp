@@ -88,6 +88,23 @@ uint64_t LoadWeightsProto(const PolicyWeights& msg, const ParamLayout& layout, f
   return msg.version();
 }
 
+PolicyWeights ToFp16Weights(const PolicyWeights& msg) {
+  if (msg.has_parameters_fp16()) throw LayoutError("the weights hold fp16 parameters already");
+  PolicyWeights out = msg;
+  out.clear_parameters();
+  std::string bytes(static_cast<size_t>(msg.parameters_size()) * 2, '\0');
+  for (int i = 0; i < msg.parameters_size(); ++i) {
+    const float x = msg.parameters(i);
+    if (!std::isfinite(x) || std::fabs(x) > 65504.0f)
+      throw LayoutError("weights value " + std::to_string(i) + " is " + std::to_string(x) + ", beyond fp16's range (65504)");
+    const uint16_t bits = Eigen::numext::bit_cast<uint16_t>(Eigen::half(x));
+    bytes[2 * static_cast<size_t>(i)] = static_cast<char>(bits & 0xff);
+    bytes[2 * static_cast<size_t>(i) + 1] = static_cast<char>(bits >> 8);
+  }
+  out.set_parameters_fp16(std::move(bytes));
+  return out;
+}
+
 void SaveWeightsFile(const std::string& path, const PolicyWeights& msg) {
   const std::string tmp = path + ".tmp";
   {

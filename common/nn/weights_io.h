@@ -22,12 +22,18 @@ inline PolicyWeights ToWeightsProto(const PolicyNet& net, uint64_t version) {
 }
 
 // Copies msg's parameters into params [layout.size()], from fp32 `parameters` or from
-// `parameters_fp16` (the shipped form, deploy/half-weights.py); a message with both, or with a
+// `parameters_fp16` (the shipped form, qs-export weights --fp16); a message with both, or with a
 // byte count that is not a whole number of fp16 values, is a LayoutError. Returns msg.version().
 uint64_t LoadWeightsProto(const PolicyWeights& msg, const ParamLayout& layout, float* params);
 inline uint64_t LoadWeightsProto(const PolicyWeights& msg, PolicyNet* net) {
   return LoadWeightsProto(msg, net->layout(), net->params());
 }
+
+// The same weights with their fp32 `parameters` rounded to IEEE half precision (to nearest, ties
+// to even) in `parameters_fp16`, little-endian: half the bytes, for the policies models/ ships
+// (16 MB per folder). LayoutError if msg holds fp16 already, or a value beyond fp16's range
+// (|x| > 65504, which would become an infinity) or not finite, naming the parameter.
+PolicyWeights ToFp16Weights(const PolicyWeights& msg);
 
 // Files hold one serialised PolicyWeights. Saving writes path + ".tmp" and renames it over path,
 // so a reader sees the old file or the new one, never half of one. IoError if it cannot.

@@ -64,6 +64,7 @@
 #include "deploy/bench/report.h"
 #include "learner/ppo/ppo_config.h"
 #include "learner/ppo/ppo_updater.h"
+#include "learner/service/metrics_log.h"
 #include "tests/integration/netns.h"  // the namespace LAN of the multi-host tests, for --link-rate
 
 namespace qs::bench {
@@ -75,13 +76,6 @@ int RunChild(const std::vector<std::string>& argv, const std::string& log_path) 
   int status = 0;
   waitpid(pid, &status, 0);
   return status;
-}
-
-// One number from a metrics.jsonl line ("key": value), or NaN.
-double JsonNumber(const std::string& line, const std::string& key) {
-  const std::string pat = "\"" + key + "\": ";
-  const size_t at = line.find(pat);
-  return at == std::string::npos ? std::nan("") : std::strtod(line.c_str() + at + pat.size(), nullptr);
 }
 
 }  // namespace
@@ -269,20 +263,18 @@ int RunTrainBench(const std::vector<std::string>& args) {
       throw std::runtime_error(std::string(kind == Kind::kHosts ? "qs-learner" : "qs-train") + " failed (status " +
                                std::to_string(status) + "); see " + dir);
     }
-    std::ifstream metrics(dir + "/bench-train/metrics.jsonl");
     std::vector<double> rates;
     double first_steps = 0, first_wall = 0, last_steps = 0, last_wall = 0, lag = 0;
-    for (std::string line; std::getline(metrics, line);) {
-      const double u = JsonNumber(line, "update");
-      if (u == 1) {
-        first_steps = JsonNumber(line, "env_steps");
-        first_wall = JsonNumber(line, "wall_time_s");
+    for (const TrainingMetrics& m : ReadMetricsFile(dir + "/bench-train/metrics.jsonl")) {
+      if (m.update() == 1) {
+        first_steps = static_cast<double>(m.env_steps());
+        first_wall = m.wall_time_s();
         continue;
       }
-      rates.push_back(JsonNumber(line, "env_steps_per_s"));
-      lag += JsonNumber(line, "mean_policy_lag");
-      last_steps = JsonNumber(line, "env_steps");
-      last_wall = JsonNumber(line, "wall_time_s");
+      rates.push_back(m.env_steps_per_s());
+      lag += m.mean_policy_lag();
+      last_steps = static_cast<double>(m.env_steps());
+      last_wall = m.wall_time_s();
     }
     if (rates.size() < static_cast<size_t>(updates)) {
       throw std::runtime_error("qs-train wrote " + std::to_string(rates.size() + 1) + " updates, expected " +

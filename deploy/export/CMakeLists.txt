@@ -6,4 +6,4 @@ add_library(qs_export STATIC onnx_graph.cpp fixed16.cpp policy_onnx.cpp policy_m
 target_include_directories(qs_export PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs_export PUBLIC qs_actor onnx opencv_dnn)
 add_executable(qs-export qs_export.cpp)
-target_link_libraries(qs-export PRIVATE qs_export)
+target_link_libraries(qs-export PRIVATE qs_export qs_learner)  # qs_learner: the checkpoints of `weights`

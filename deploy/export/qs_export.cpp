@@ -5,6 +5,10 @@
 //   qs-export --policy runs/mr/checkpoints/weights.pb --config runs/mr/config.pbtxt --onnx mr.onnx
 //             [--episode DIR [--episode-seed S] [--episode-steps N]]
 //
+//   qs-export weights IN OUT [--fp16]
+//       the policy weights of IN (a learner checkpoint, ckpt-*.pb, or a weights file) as a weights
+//       file qs-eval reads; --fp16 stores them in half precision, the form models/ ships.
+//
 // --episode also writes a reference run of the exported policy in SearchEnv (observations and
 // PolicyNet's outputs, deploy/export/reference_episode.h) for the onboard example to check against.
 #include <unistd.h>
@@ -19,9 +23,11 @@
 #include "common/config/run_config.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
+#include "common/io/posix_file.h"
 #include "common/nn/weights_io.h"
 #include "deploy/export/policy_onnx.h"
 #include "deploy/export/reference_episode.h"
+#include "learner/checkpoint_store.h"
 
 namespace qs {
 namespace {
@@ -35,6 +41,38 @@ void CheckWritable(const std::string& flag, const std::string& path) {
   if (::access(parent.c_str(), W_OK) != 0) throw ConfigError(flag + " " + path + ": cannot be written (folder " + parent.string() + " is not writable)");
 }
 
+// qs-export weights: the one tool that writes weights files from checkpoints and in fp16. A
+// checkpoint is told from a weights file by its CRC (checkpoint_store.h): a weights file has none.
+int WriteWeights(const std::vector<std::string>& args, bool fp16) {
+  if (args.size() != 2) throw ConfigError("weights: give IN (a checkpoint or weights file) and OUT (see --help)");
+  const std::string& in = args[0];
+  const std::string& out = args[1];
+  if (!fs::is_regular_file(in)) throw ConfigError("weights: " + in + ": no such file");
+  CheckWritable("weights: OUT", out);
+  const std::string bytes = io::ReadFileToString(in, uint64_t{1} << 32);
+  PolicyWeights w;
+  std::string what;
+  try {
+    const Checkpoint c = DecodeCheckpointFile(bytes, in);
+    w = c.weights();
+    what = "checkpoint: update " + std::to_string(c.update_count()) + ", " + std::to_string(c.env_steps()) + " env steps";
+  } catch (const IoError& not_a_checkpoint) {
+    if (!w.ParseFromString(bytes) || w.layout_size() == 0)
+      throw ConfigError("weights: " + in + " is neither a checkpoint (" + not_a_checkpoint.what() + ") nor a weights file");
+    what = "weights file";
+  }
+  try {
+    if (fp16) w = nn::ToFp16Weights(w);
+  } catch (const nn::LayoutError& e) {
+    throw ConfigError("weights: " + in + ": " + e.what());
+  }
+  nn::SaveWeightsFile(out, w);
+  std::printf("wrote %s: policy v%llu from %s (%s), %s parameters, %ju -> %ju bytes\n", out.c_str(),
+              static_cast<unsigned long long>(w.version()), in.c_str(), what.c_str(), fp16 ? "fp16" : "fp32",
+              static_cast<uintmax_t>(bytes.size()), static_cast<uintmax_t>(fs::file_size(out)));
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CommandLine cli("qs-export",
                   "Writes a trained policy as an ONNX model of one env step (inputs: the observation, h, c;\n"
@@ -45,12 +83,20 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--episode", "DIR", "also write a reference run of the exported policy in SearchEnv to DIR (for the onboard example)");
   cli.AddFlag("--episode-seed", "S", "first world seed of the reference run (default: seeds.eval_base)");
   cli.AddFlag("--episode-steps", "N", "steps of the reference run, over consecutive episodes", "512");
+  cli.AddSwitch("--fp16", "weights: store the parameters in fp16 (models/ ships that form)");
   cli.AddRunConfigFlags();
   cli.Parse(argc, argv);
   if (cli.help()) {
     std::cout << cli.Usage();
+    std::cout << "\ncommands:\n  weights IN OUT [--fp16]    the weights of a checkpoint (ckpt-*.pb) or weights file IN as a weights file OUT\n";
     return 0;
   }
+  if (!cli.positional().empty()) {
+    const std::vector<std::string>& pos = cli.positional();
+    if (pos[0] != "weights") throw ConfigError("unknown command '" + pos[0] + "' (the only command is weights; see --help)");
+    return WriteWeights({pos.begin() + 1, pos.end()}, cli.GetSwitch("--fp16"));
+  }
+  if (cli.GetSwitch("--fp16")) throw ConfigError("--fp16: only with the weights command");
   if (!cli.Has("--policy")) throw ConfigError("--policy: required (a weights file or a model folder; see --help)");
   if (!cli.Has("--onnx")) throw ConfigError("--onnx: required (the file to write)");
   const std::string onnx_path = cli.Get("--onnx");

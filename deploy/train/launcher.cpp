@@ -41,7 +41,8 @@ class Children {
 
   void StartLearner(const std::string& config_path) {
     std::vector<std::string> argv = {o_.bin_dir + "/qs-learner", "--config", config_path, "--runs-dir", o_.runs_dir,
-                                     "--checkpoint-every", std::to_string(o_.checkpoint_every)};
+                                     "--checkpoint-every", std::to_string(o_.checkpoint_every),
+                                     "--keep-checkpoints", std::to_string(o_.keep_checkpoints)};
     if (o_.resume) argv.push_back("--resume");
     if (!o_.warm_start.empty()) argv.insert(argv.end(), {"--warm-start", o_.warm_start});
     if (!o_.keystore.empty()) argv.insert(argv.end(), {"--keystore", o_.keystore, "--identity", "learner"});
@@ -119,7 +120,8 @@ void PrintProgress(const TrainingMetrics& m, int64_t total_steps, int64_t steps_
 // folder, and the commands that come next (TensorBoard, a 200-episode evaluation in the headline
 // mode, sampled; docs/evaluation.md, and how to continue the run).
 void PrintSummary(const RunConfig& cfg, const std::string& run_dir, const std::string& bin_dir_abs, int code,
-                  double wall_s, const std::optional<TrainingMetrics>& last, double last_wall_s, int64_t steps_at_start) {
+                  double wall_s, const std::optional<TrainingMetrics>& last, double last_wall_s, int64_t steps_at_start,
+                  const std::optional<ValidationResult>& best) {
   const RunFolder folder{run_dir};
   const std::string bin_dir = std::filesystem::proximate(bin_dir_abs).string();  // build/release/bin from the repo
   std::fprintf(stderr, "\nqs-train: run '%s' %s after %.0f s (learner exit code %d)\n", cfg.run_id().c_str(),
@@ -134,6 +136,10 @@ void PrintSummary(const RunConfig& cfg, const std::string& run_dir, const std::s
   }
   std::fprintf(stderr, "  run folder   %s (metrics.jsonl, tb/, checkpoints/, logs/)\n", run_dir.c_str());
   std::fprintf(stderr, "  policy       %s\n", folder.weights().c_str());
+  if (best)
+    std::fprintf(stderr, "  best         %s (v%lu, %ld env steps: validation success %.2f / %.2f, %s)\n",
+                 folder.best().c_str(), static_cast<unsigned long>(best->policy_version()),
+                 static_cast<long>(best->env_steps()), best->success_256(), best->success_512(), best->mode().c_str());
   std::fprintf(stderr, "  TensorBoard  tensorboard --logdir %s\n", folder.tensorboard().c_str());
   std::fprintf(stderr, "  evaluate     %s/qs-eval --policy %s --config %s --episodes 200 --sample\n", bin_dir.c_str(),
                folder.weights().c_str(), folder.config().c_str());
@@ -234,6 +240,7 @@ int RunLauncher(const LaunchOptions& o) {
   std::fprintf(stderr, "qs-train: run '%s': learner (pid %d) and %d actors x %d envs; logs in %s/logs\n",
                cfg.run_id().c_str(), children.learner(), o.actors, o.envs_per_actor, run_dir.c_str());
 
+  Validator validator(o.validation, cfg, run_dir);
   Participant participant(cfg.transport(), "qs-train", security);
   Reader<TrainingMetrics> metrics(participant, kMetricsTopic, cfg.run_id(), cfg.transport());
   std::vector<Received<TrainingMetrics>> got;
@@ -263,13 +270,18 @@ int RunLauncher(const LaunchOptions& o) {
       PrintProgress(r.message, cfg.ppo().total_steps(), steps_at_start, wall, tty);
       last = r.message;
       last_wall = wall;
+      validator.OnUpdate(r.message);
     }
+    validator.Poll();
   }
   children.StopActors();
   const int status = *learner_status;
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  // A finished run's last evaluations are waited for (the cores are free now); a stopped one's
+  // evaluation is abandoned with it.
+  if (code == 0 && !stopping) validator.Finish();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  PrintSummary(cfg, run_dir, o.bin_dir, code, wall, last, last_wall, steps_at_start);
+  PrintSummary(cfg, run_dir, o.bin_dir, code, wall, last, last_wall, steps_at_start, validator.best());
   return code;
 }
 

@@ -10,6 +10,8 @@
 //   * shows one live progress line from the run's TrainingMetrics (env steps, steps/s, updates,
 //     return, success rate, ETA), subscribing like any other DDS reader;
 //   * stops when the learner exits (at the step budget) and returns its exit code;
+//   * with validation.every, evaluates every that many updates' checkpoint on the validation
+//     worlds at low priority and keeps the best policy in <run_dir>/best/ (validator.h);
 //   * with resume, starts the learner with --resume: the run goes on from its newest checkpoint
 //     (same version counter, schedule and RNG) towards the same ppo.total_steps.
 //   * with a keystore, starts every child with --keystore and its own identity (learner,
@@ -23,6 +25,7 @@
 
 #include <string>
 
+#include "deploy/train/validator.h"
 #include "proto/config.pb.h"
 
 namespace qs {
@@ -34,6 +37,8 @@ struct LaunchOptions {
   int actors = 1;
   int envs_per_actor = 4;
   int checkpoint_every = 10;
+  int keep_checkpoints = 5;    // the newest kept (qs-learner --keep-checkpoints)
+  ValidationOptions validation;  // --eval-every: evaluations on the validation worlds (validator.h)
   int max_restarts = 20;
   int actor_nice = 10;         // 0..19
   bool resume = false;         // the learner continues the run from its newest checkpoint

@@ -50,7 +50,13 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--actors", "N", "actor processes (default: one per spare core)", std::to_string(std::max(1L, cores - 1)));
   cli.AddFlag("--envs", "K", "envs per actor (default: ppo.n_envs spread over the actors)");
   cli.AddFlag("--actor-nice", "N", "niceness of the actors (0..19): the learner's update comes first on shared cores", "10");
+  cli.AddFlag("--seed", "S", "the run's seeds: network.init_seed and ppo.seed S, seeds.train_base S x 1000000");
   cli.AddFlag("--checkpoint-every", "N", "save the weights every N updates", "10");
+  cli.AddFlag("--keep-checkpoints", "N", "checkpoints kept, the newest (more: to evaluate them after the run)", "5");
+  cli.AddFlag("--eval-every", "N", "evaluate every N updates' checkpoint on the validation worlds (seeds.validation_base..) "
+              "at niceness 19 and keep the best policy in <run>/best/; a multiple of --checkpoint-every (0: never)", "0");
+  cli.AddFlag("--eval-episodes", "N", "with --eval-every: episodes per evaluation", "50");
+  cli.AddSwitch("--eval-argmax", "with --eval-every: evaluate by argmax (default: sampled, the headline mode)");
   cli.AddSwitch("--resume", "continue run --run from its newest checkpoint, with its saved config unless --config is given");
   cli.AddFlag("--warm-start", "DIR", "start the run from a model folder (models/NAME: weights, progress, config unless --config)");
   cli.AddSwitch("--in-process", "envs, network and PPO in one process, no DDS");
@@ -82,6 +88,16 @@ int Main(int argc, char** argv) {
                    taken.c_str(), cfg.run_id().c_str(), taken.c_str());
     }
   }
+  if (cli.Has("--seed")) {
+    // One number for the three streams a run has, as --seed does in SB3 and CleanRL. The training
+    // worlds of seed S start at S x 10^6: disjoint from another seed's for any run up to 10^6
+    // episodes, and above the evaluation range.
+    const uint64_t seed = cli.GetU64("--seed");
+    RequireRange<uint64_t>("--seed", seed, 1, 1000000);
+    cfg.mutable_network()->set_init_seed(seed);
+    cfg.mutable_ppo()->set_seed(seed);
+    cfg.mutable_seeds()->set_train_base(seed * 1000000);
+  }
   // A resumed or warm-started run keeps its budget unless --steps says otherwise.
   if ((!resume && warm_start.empty()) || cli.Given("--steps")) cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
   ApplyTransportFlags(cli, cfg.mutable_transport());
@@ -91,11 +107,14 @@ int Main(int argc, char** argv) {
   RequireRange("--actors", cli.GetInt("--actors"), 1, 256);  // also: n_envs / actors below
   if (cli.Has("--envs")) RequireRange("--envs", cli.GetInt("--envs"), 1, 1024);
   RequireRange("--checkpoint-every", cli.GetInt("--checkpoint-every"), 1, 1000000);
+  RequireRange("--keep-checkpoints", cli.GetInt("--keep-checkpoints"), 1, 1000);
   RequireRange("--threads", cli.GetInt("--threads"), 1, 256);
 
   if (resume && !cli.Given("--run")) throw ConfigError("--resume: name the run to continue with --run");
   if (resume && !warm_start.empty()) throw ConfigError("--warm-start: not with --resume (one or the other)");
   if (!warm_start.empty() && cli.GetSwitch("--in-process")) throw ConfigError("--warm-start: not with --in-process");
+  if (cli.GetInt("--eval-every") != 0 && cli.GetSwitch("--in-process"))
+    throw ConfigError("--eval-every: not with --in-process (it keeps no checkpoints to evaluate)");
   if (resume && cli.GetSwitch("--in-process")) throw ConfigError("--resume: not with --in-process (it keeps no checkpoints)");
   // --secure, --keystore DIR or $QS_KEYSTORE: every process of the run gets an identity of it.
   if (cli.Has("--identity")) throw ConfigError("--identity: qs-train gives each child its own (learner, actor-N)");
@@ -129,6 +148,12 @@ int Main(int argc, char** argv) {
   opt.envs_per_actor = cli.Has("--envs") ? cli.GetInt("--envs")
                                          : std::max(1, static_cast<int>((cfg.ppo().n_envs() + opt.actors - 1) / opt.actors));
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
+  opt.keep_checkpoints = cli.GetInt("--keep-checkpoints");
+  opt.validation.every = cli.GetInt("--eval-every");
+  opt.validation.episodes = cli.GetInt("--eval-episodes");
+  opt.validation.sample = !cli.GetSwitch("--eval-argmax");
+  opt.validation.bin_dir = opt.bin_dir;
+  ValidateValidationOptions(opt.validation, opt.checkpoint_every, cfg);
   opt.actor_nice = cli.GetInt("--actor-nice");
   opt.resume = resume;
   opt.warm_start = warm_start;

@@ -2,7 +2,7 @@
 
 namespace qs {
 
-Advantages ComputeGae(const RolloutBatch& b, double gamma, double lambda) {
+Advantages ComputeGae(const RolloutBatch& b, double gamma, double lambda, double reward_scale) {
   Advantages out;
   out.advantages.resize(static_cast<size_t>(b.samples()));
   out.returns.resize(static_cast<size_t>(b.samples()));
@@ -16,7 +16,7 @@ Advantages ComputeGae(const RolloutBatch& b, double gamma, double lambda) {
       else if (b.truncated[r]) next_value = b.truncation_value[r];
       else if (t == b.steps - 1) next_value = b.bootstrap_value[e];
       else next_value = b.values[r + 1];
-      const double delta = b.rewards[r] + gamma * next_value - b.values[r];
+      const double delta = reward_scale * b.rewards[r] + gamma * next_value - b.values[r];
       const double adv = delta + (ended ? 0.0 : gamma * lambda * next_adv);
       out.advantages[r] = static_cast<float>(adv);
       out.returns[r] = static_cast<float>(adv + b.values[r]);

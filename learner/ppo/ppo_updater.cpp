@@ -80,7 +80,11 @@ UpdateStats PpoUpdater::Update(const RolloutBatch& batch) {
           std::to_string(batch.action_vector_size) + ") does not fit the network";
   if (!err.empty()) return finish("malformed batch: " + err);
 
-  const Advantages adv = ComputeGae(batch, cfg_.gamma(), cfg_.gae_lambda());
+  // Rollback point of the reward statistics too: a skipped update leaves no trace.
+  const ReturnScale saved_scale = return_scale_;
+  if (cfg_.normalize_reward()) return_scale_.Observe(batch, cfg_.gamma());
+  stats.reward_scale = cfg_.normalize_reward() ? return_scale_.scale() : 1.0;
+  const Advantages adv = ComputeGae(batch, cfg_.gamma(), cfg_.gae_lambda(), stats.reward_scale);
   stats.explained_variance = ExplainedVariance(batch.values, adv.returns);
 
   // Rollback point.
@@ -96,6 +100,7 @@ UpdateStats PpoUpdater::Update(const RolloutBatch& batch) {
     adam_.m() = saved_m_;
     adam_.v() = saved_v_;
     adam_.set_step(saved_step);
+    return_scale_ = saved_scale;
   }
   return finish(err);
 }

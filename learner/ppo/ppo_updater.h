@@ -1,7 +1,8 @@
 // One recurrent-PPO update of a PolicyNet from a RolloutBatch: the learner's step, reused by the
 // in-process trainer and by qs-learner.
 //
-//   Update(batch):  check the batch; GAE; for n_epochs: shuffle the sequences, and for every
+//   Update(batch):  check the batch; with ppo.normalize_reward, add its returns to the running
+//   statistics and scale its rewards; GAE; for n_epochs: shuffle the sequences, and for every
 //   minibatch: gather -> Evaluate -> PPO loss -> Backward -> global-norm clip -> Adam.
 //
 // The learning rate comes from the schedule at the env-step count when the update starts; every
@@ -21,6 +22,7 @@
 #include "learner/optim/schedule.h"
 #include "learner/ppo/minibatch.h"
 #include "learner/ppo/ppo_loss.h"
+#include "learner/ppo/return_scale.h"
 #include "common/rollout/rollout_batch.h"
 #include "proto/config.pb.h"
 
@@ -34,6 +36,7 @@ struct UpdateStats {
   double grad_norm = 0;           // before clipping
   double explained_variance = 0;  // of the behaviour values for the GAE returns, over the batch
   double learning_rate = 0;
+  double reward_scale = 1;        // what the rewards were multiplied by (ppo.normalize_reward)
   int64_t minibatches = 0;
   int64_t samples = 0;            // samples trained on: epochs x batch
   double seconds = 0;             // wall time of the update
@@ -58,6 +61,10 @@ class PpoUpdater {
   // shuffles exactly as the uninterrupted one would have.
   Rng& rng() { return rng_; }
   const Rng& rng() const { return rng_; }
+  // The reward normalisation's statistics (unused without ppo.normalize_reward): saved and
+  // restored by checkpoints like the shuffling stream.
+  ReturnScale& return_scale() { return return_scale_; }
+  const ReturnScale& return_scale() const { return return_scale_; }
   const PpoConfig& config() const { return cfg_; }
   uint64_t version() const { return version_; }
   int64_t env_steps() const { return env_steps_; }
@@ -77,6 +84,7 @@ class PpoUpdater {
   nn::PolicyNet* net_;
   Adam adam_;
   Rng rng_;
+  ReturnScale return_scale_;
   uint64_t version_ = 0;
   int64_t env_steps_ = 0;
   Minibatch mb_;                                   // reused between minibatches

@@ -27,6 +27,7 @@
 #include "learner/service/run_checkpoints.h"
 #include "learner/service/run_folder.h"
 #include "learner/service/side_input.h"
+#include "learner/service/validation_results.h"
 #include "proto/episode.pb.h"
 #include "proto/metrics.pb.h"
 #include "proto/status.pb.h"
@@ -78,6 +79,9 @@ struct LearnerService::Loop {
   EpisodeWindow window;
   SideInputFilter side_filter;  // episodes and heartbeats of another run, NaN: counted, unused
   std::map<uint32_t, Clock::time_point> actor_seen;
+  // The newest validation result reported (validation_results.h); those already there when the
+  // learner starts (a resumed run's) were reported by the learner before.
+  uint64_t validation_reported = 0;
   Clock::time_point last_beat = start - std::chrono::hours(1), last_update_end = start;
   int64_t steps_at_last_update = 0;
   std::vector<Received<RolloutChunk>> chunks;
@@ -115,6 +119,7 @@ LearnerService::Loop::Loop(const LearnerOptions& o, Participant* p)
   if (cfg.storage().record_rollouts() && !opt.from_replay) {
     recorder.emplace(StoreOptionsFor(cfg, folder.rollouts(), "learner"));
   }
+  if (const auto v = NewestValidationResult(folder.validation(), 0)) validation_reported = v->policy_version();
   run_writer.Write(cfg);
   weights_writer.Write(nn::ToWeightsProto(net, updater.version()));
   spdlog::info("run '{}': published config and weights v{}; waiting for chunks", run, updater.version());
@@ -198,6 +203,10 @@ TrainingMetrics LearnerService::Loop::Metrics(const UpdateStats& s, Clock::time_
   uint32_t alive = 0;
   for (const auto& [id, seen] : actor_seen) alive += Seconds(seen, now) < tc.liveliness_lease_s();
   m.set_actors_alive(alive);
+  if (const auto v = NewestValidationResult(folder.validation(), validation_reported)) {
+    *m.mutable_validation() = *v;
+    validation_reported = v->policy_version();
+  }
   return m;
 }
 

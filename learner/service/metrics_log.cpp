@@ -1,42 +1,52 @@
 #include "learner/service/metrics_log.h"
 
-#include <sstream>
+#include <google/protobuf/util/json_util.h>
 
 #include "common/error.h"
-#include "common/json.h"
 
 namespace qs {
 
-std::string MetricsJson(const TrainingMetrics& m) {
-  std::ostringstream os;
-  os.precision(6);
-  const auto& e = m.episodes();
-  const auto& d = m.dropped();
-  os << "{\"update\": " << m.update() << ", \"policy_version\": " << m.policy_version() << ", \"env_steps\": " << m.env_steps()
-     << ", \"wall_time_s\": " << m.wall_time_s() << ", \"loss\": " << m.loss() << ", \"policy_loss\": " << m.policy_loss()
-     << ", \"value_loss\": " << m.value_loss() << ", \"entropy\": " << m.entropy() << ", \"approx_kl\": " << m.approx_kl()
-     << ", \"clip_fraction\": " << m.clip_fraction() << ", \"explained_variance\": " << m.explained_variance()
-     << ", \"learning_rate\": " << m.learning_rate() << ", \"grad_norm\": " << m.grad_norm()
-     << ", \"samples_per_s\": " << m.samples_per_s() << ", \"env_steps_per_s\": " << m.env_steps_per_s()
-     << ", \"mean_policy_lag\": " << m.mean_policy_lag() << ", \"max_policy_lag\": " << m.max_policy_lag()
-     << ", \"episodes\": " << e.episodes() << ", \"mean_return\": " << e.mean_return() << ", \"success_rate\": " << e.success_rate()
-     << ", \"mean_final_entropy\": " << e.mean_final_entropy() << ", \"mean_invalid_actions\": " << e.mean_invalid_actions()
-     << ", \"actors_alive\": " << m.actors_alive() << ", \"dropped\": {\"unparsable\": " << d.unparsable()
-     << ", \"wrong_run\": " << d.wrong_run() << ", \"bad_shape\": " << d.bad_shape() << ", \"non_finite\": " << d.non_finite()
-     << ", \"bad_value\": " << d.bad_value() << ", \"stale\": " << d.stale() << ", \"lost\": " << d.lost()
-     << ", \"corrupt_payload\": " << d.corrupt_payload() << ", \"payload_size\": " << d.payload_size()
-     << ", \"payload_claim\": " << d.payload_claim() << "}";
-  const RejectedInput& x = m.rejected();
-  os << ", \"rejected\": {\"episode_unparsable\": " << x.episode_unparsable() << ", \"episode_wrong_run\": "
-     << x.episode_wrong_run() << ", \"episode_bad_value\": " << x.episode_bad_value() << ", \"status_unparsable\": "
-     << x.status_unparsable() << ", \"status_wrong_run\": " << x.status_wrong_run() << "}";
-  const RecordingStatus& r = m.recording();
-  os << ", \"recording\": {\"enabled\": " << (r.enabled() ? "true" : "false") << ", \"active\": "
-     << (r.active() ? "true" : "false") << ", \"chunks\": " << r.chunks() << ", \"episodes\": " << r.episodes()
-     << ", \"bytes\": " << r.bytes() << ", \"files_finished\": " << r.files_finished()
-     << ", \"files_removed\": " << r.files_removed() << ", \"bytes_removed\": " << r.bytes_removed()
-     << ", \"error\": " << JsonQuote(r.error()) << "}}";
-  return os.str();
+namespace {
+
+// What every line has, so that a reader never meets a missing object.
+TrainingMetrics Complete(const TrainingMetrics& m) {
+  TrainingMetrics out = m;
+  out.mutable_dropped();
+  out.mutable_episodes();
+  out.mutable_rejected();
+  out.mutable_recording();
+  return out;
+}
+
+}  // namespace
+
+std::string ToMetricsLine(const TrainingMetrics& m) {
+  google::protobuf::util::JsonPrintOptions o;
+  o.preserve_proto_field_names = true;
+  o.always_print_primitive_fields = true;
+  std::string line;
+  const auto status = google::protobuf::util::MessageToJsonString(Complete(m), &line, o);
+  if (!status.ok()) throw IoError("cannot print metrics as JSON: " + status.ToString());
+  return line;
+}
+
+TrainingMetrics ParseMetricsLine(const std::string& line, const std::string& where) {
+  TrainingMetrics m;
+  const auto status = google::protobuf::util::JsonStringToMessage(line, &m);
+  if (!status.ok()) throw IoError(where + ": not a TrainingMetrics JSON line: " + std::string(status.message()));
+  return m;
+}
+
+std::vector<TrainingMetrics> ReadMetricsFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot read " + path);
+  std::vector<TrainingMetrics> out;
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    if (!line.empty()) out.push_back(ParseMetricsLine(line, path + ":" + std::to_string(n)));
+  }
+  return out;
 }
 
 void FillUpdateStats(const UpdateStats& s, TrainingMetrics* m) {
@@ -51,6 +61,7 @@ void FillUpdateStats(const UpdateStats& s, TrainingMetrics* m) {
   m->set_explained_variance(static_cast<float>(s.explained_variance));
   m->set_learning_rate(static_cast<float>(s.learning_rate));
   m->set_grad_norm(static_cast<float>(s.grad_norm));
+  m->set_reward_scale(static_cast<float>(s.reward_scale));
   m->set_samples_per_s(static_cast<float>(s.samples_per_s));
 }
 
@@ -84,7 +95,7 @@ MetricsLog::MetricsLog(const RunFolder& folder, std::optional<int64_t> resumed_a
 }
 
 void MetricsLog::Write(const TrainingMetrics& m) {
-  jsonl_ << MetricsJson(m) << "\n";
+  jsonl_ << ToMetricsLine(m) << "\n";
   jsonl_.flush();
   if (!jsonl_) throw IoError("cannot write " + path_);
   const EpisodeStats& e = m.episodes();
@@ -103,7 +114,16 @@ void MetricsLog::Write(const TrainingMetrics& m) {
                                  {"episode/final_entropy", e.mean_final_entropy()},
                                  {"episode/invalid_actions", e.mean_invalid_actions()},
                                  {"actors/alive", static_cast<float>(m.actors_alive())},
-                                 {"actors/mean_policy_lag", m.mean_policy_lag()}});
+                                 {"actors/mean_policy_lag", m.mean_policy_lag()},
+                                 {"ppo/reward_scale", m.reward_scale()}});
+  if (m.has_validation()) {
+    const ValidationResult& v = m.validation();
+    tb_.AddScalars(v.env_steps(), {{"validation/success_256", v.success_256()},
+                                   {"validation/success_512", v.success_512()},
+                                   {"validation/steps_to_success", v.mean_steps_to_success()},
+                                   {"validation/final_entropy", v.mean_final_entropy()},
+                                   {"validation/invalid_actions", v.mean_invalid_actions()}});
+  }
 }
 
 }  // namespace qs

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/io/tensorboard.h"
 #include "learner/ppo/ppo_updater.h"
@@ -17,12 +18,18 @@
 
 namespace qs {
 
-// One JSON object on one line, the keys of TrainingMetrics' fields (nested for dropped, rejected
-// and recording; the episode statistics flattened).
-std::string MetricsJson(const TrainingMetrics& m);
+// metrics.jsonl, the one format of a run's metrics (docs/training.md "metrics.jsonl"): each line is
+// a TrainingMetrics printed by protobuf's JSON printer with the proto field names and every field
+// present (the nested messages dropped, rejected, recording and episodes always; validation on
+// the lines that carry one). By the proto3 JSON mapping, 64-bit integers are JSON strings.
+std::string ToMetricsLine(const TrainingMetrics& m);
+// Parses one such line. IoError "<where>: <problem>" for text that is not one.
+TrainingMetrics ParseMetricsLine(const std::string& line, const std::string& where);
+// Every non-empty line of a metrics.jsonl. IoError naming the file (and the line) on a bad one.
+std::vector<TrainingMetrics> ReadMetricsFile(const std::string& path);
 
 // The update's own figures: version, env steps, losses, KL, clip fraction, explained variance,
-// learning rate, grad norm, samples/s.
+// learning rate, grad norm, reward scale, samples/s.
 void FillUpdateStats(const UpdateStats& s, TrainingMetrics* m);
 
 // Episodes that ended since the last metrics message: their means.
@@ -45,7 +52,8 @@ class MetricsLog {
   // run marks the session start at resumed_at_steps. IoError if the log cannot be opened.
   MetricsLog(const RunFolder& folder, std::optional<int64_t> resumed_at_steps);
 
-  // One JSON line (flushed) and the TensorBoard scalars at m.env_steps().
+  // One JSON line (flushed) and the TensorBoard scalars at m.env_steps(); a validation result's
+  // scalars at the env steps of the checkpoint it evaluated.
   void Write(const TrainingMetrics& m);
 
  private:

@@ -6,11 +6,9 @@
 #include <optional>
 #include <vector>
 
-#include <google/protobuf/struct.pb.h>
-#include <google/protobuf/util/json_util.h>
-
 #include "common/error.h"
 #include "common/nn/weights_io.h"
+#include "learner/service/metrics_log.h"
 
 namespace qs {
 
@@ -38,22 +36,15 @@ int64_t RunCheckpoints::Begin(bool resume, const std::string& run_id, PpoUpdater
 int64_t RunCheckpoints::WarmStart(const std::string& model_dir, PpoUpdater* updater) {
   const std::string weights = model_dir + "/weights.pb", metrics = model_dir + "/metrics.jsonl";
   const PolicyWeights w = nn::LoadWeightsFile(weights);
-  std::ifstream in(metrics);
-  if (!in) throw IoError("--warm-start: cannot read " + metrics);
-  std::string line, last;
-  while (std::getline(in, line)) {
-    if (!line.empty()) last = line;
+  std::vector<TrainingMetrics> lines;
+  try {
+    lines = ReadMetricsFile(metrics);
+  } catch (const IoError& e) {
+    throw IoError(std::string("--warm-start: ") + e.what());
   }
-  google::protobuf::Struct doc;
-  if (last.empty() || !google::protobuf::util::JsonStringToMessage(last, &doc).ok())
-    throw IoError("--warm-start: the last line of " + metrics + " is not a metrics record");
-  auto number = [&](const char* key) {
-    const auto it = doc.fields().find(key);
-    if (it == doc.fields().end() || !it->second.has_number_value())
-      throw IoError("--warm-start: the last line of " + metrics + " has no \"" + std::string(key) + "\"");
-    return static_cast<int64_t>(it->second.number_value());
-  };
-  const int64_t env_steps = number("env_steps"), update = number("update");
+  if (lines.empty() || lines.back().env_steps() <= 0)
+    throw IoError("--warm-start: the last line of " + metrics + " has no env_steps");
+  const int64_t env_steps = lines.back().env_steps(), update = static_cast<int64_t>(lines.back().update());
   const uint64_t version = nn::LoadWeightsProto(w, &updater->net());
   updater->Restore(version, env_steps);
   spdlog::info("warm start from {}: policy v{}, update {}, {} env steps; Adam moments start at zero", model_dir,

@@ -4,6 +4,9 @@
 //   <dir>/tb/                   TensorBoard event files
 //   <dir>/checkpoints/          ckpt-<version>.pb and weights.pb (checkpoint_store.h)
 //   <dir>/rollouts/             recorded chunks and episodes (learner/replay/rollout_store.h)
+//   <dir>/validation/           qs-train --eval-every: v<version>.pb results and qs-eval's folders
+//                               (validation_results.h)
+//   <dir>/best/                 the best policy on the validation worlds so far, a model folder
 #pragma once
 
 #include <string>
@@ -25,6 +28,8 @@ struct RunFolder {
   std::string checkpoints() const { return dir + "/checkpoints"; }
   std::string weights() const { return dir + "/checkpoints/weights.pb"; }  // what qs-eval --policy reads
   std::string rollouts() const { return dir + "/rollouts"; }
+  std::string validation() const { return dir + "/validation"; }
+  std::string best() const { return dir + "/best"; }
 };
 
 }  // namespace qs

@@ -67,6 +67,20 @@ TEST(ValidateRunConfigTest, TrainingSeedsLieAboveTheEvaluationRange) {
   ExpectNames(ErrorOf(cfg), {"seeds.eval_range"});
 }
 
+TEST(ValidateRunConfigTest, ValidationWorldsMissTheProtocolsEvaluationWorldsAndTheTrainingWorlds) {
+  RunConfig cfg;
+  EXPECT_EQ(ErrorOf(cfg), "") << "the defaults: 60001..60200";
+  cfg.mutable_seeds()->set_validation_base(150);  // 150..349 overlaps seeds 1..200
+  ExpectNames(ErrorOf(cfg), {"seeds.validation_base = 150", "evaluation worlds 1..200"});
+  cfg.mutable_seeds()->set_validation_base(201);
+  EXPECT_EQ(ErrorOf(cfg), "") << "right after the protocol's worlds";
+  cfg.mutable_seeds()->set_validation_base(999901);  // up to 1000100, past train_base 1000000
+  ExpectNames(ErrorOf(cfg), {"seeds.validation_base", "seeds.train_base = 1000000"});
+  cfg.mutable_seeds()->set_validation_base(60001);
+  cfg.mutable_seeds()->set_validation_range(0);
+  ExpectNames(ErrorOf(cfg), {"seeds.validation_range"});
+}
+
 TEST(ValidateRunConfigTest, EverySectionIsChecked) {
   // One bad field per section; each error names its field.
   const std::pair<const char*, const char*> bad[] = {

@@ -95,3 +95,10 @@ add_test(NAME WorldCalibration.DistanceKnownAnswersRealRunsAndFlightProfile
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/world_calibration_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:qs-eval>)
 set_tests_properties(WorldCalibration.DistanceKnownAnswersRealRunsAndFlightProfile PROPERTIES LABELS integration TIMEOUT 240)
+
+# qs-train --eval-every with real processes on a tiny preset: results in validation/, reported in
+# metrics.jsonl, the best policy in best/; bad combinations refused (about 30 s).
+add_test(NAME Validation.EvalEveryReportsEachResultAndKeepsTheBestPolicy
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/eval_every_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:qs-train>)
+set_tests_properties(Validation.EvalEveryReportsEachResultAndKeepsTheBestPolicy PROPERTIES LABELS integration TIMEOUT 240)

@@ -39,7 +39,7 @@ for name in base nopenalty; do
     [ -f "$(dirname "$s")/episodes.csv.gz" ] && [ ! -e "$(dirname "$s")/episodes.csv" ] ||
       fail "the records beside $s were not gzipped"
   done
-  steps=$(tail -n 1 "$work/out/$name/metrics.jsonl" | sed -n 's/.*"env_steps": *\([0-9]*\).*/\1/p')
+  steps=$(tail -n 1 "$work/out/$name/metrics.jsonl" | sed -n 's/.*"env_steps": *"\{0,1\}\([0-9]*\).*/\1/p')
   [ "$steps" -ge 128 ] || fail "$name trained $steps env steps, not 128"
   [ -f "$work/out/$name/config.pbtxt" ] && [ -f "$work/out/$name/TRAINING.md" ] || fail "$name lacks its config or TRAINING.md"
   [ -f "$work/out/$name/weights.pb" ] || fail "$name's small weights were not kept"
@@ -70,7 +70,7 @@ rc=0
 wait "$pid" || rc=$?
 [ "$rc" -eq 130 ] || { cat "$work/long.log"; fail "a stopped campaign exits 130, not $rc"; }
 [ -f "$work/long/base/weights.pb" ] || fail "the stopped preset's weights were not saved"
-saved=$(tail -n 1 "$work/long/base/metrics.jsonl" | sed -n 's/.*"env_steps": *\([0-9]*\).*/\1/p')
+saved=$(tail -n 1 "$work/long/base/metrics.jsonl" | sed -n 's/.*"env_steps": *"\{0,1\}\([0-9]*\).*/\1/p')
 [ "$saved" -ge 192 ] && [ "$saved" -lt 3200 ] || fail "saved state at $saved env steps"
 rm -rf "$work/runs"
 campaign --out "$work/long" --budget 3200 --keep-weights-mb 0 "$work/base.pbtxt" > "$work/resume.log" 2>&1 ||
@@ -78,7 +78,7 @@ campaign --out "$work/long" --budget 3200 --keep-weights-mb 0 "$work/base.pbtxt"
 grep -q "warm start from $work/long/base at $saved env steps" "$work/resume.log" || { cat "$work/resume.log"; fail "no warm start"; }
 grep -q "warm start from the saved state at $saved" "$work/long/base/TRAINING.md" || fail "TRAINING.md does not record the warm start"
 # One learning curve, env steps strictly increasing across the two pieces, ending at the budget.
-sed -n 's/.*"env_steps": *\([0-9]*\).*/\1/p' "$work/long/base/metrics.jsonl" |
+sed -n 's/.*"env_steps": *"\{0,1\}\([0-9]*\).*/\1/p' "$work/long/base/metrics.jsonl" |
   awk 'NR > 1 && $1 <= prev { bad = 1 } { prev = $1 } END { exit bad || prev < 3200 }' ||
   fail "metrics.jsonl is not one increasing curve to 3200 steps"
 [ -f "$work/long/base/eval/base-3200-argmax-single-room/summary.json" ] || fail "no evaluation after the warm start"

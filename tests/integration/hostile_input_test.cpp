@@ -15,8 +15,9 @@
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
-#include "common/transport/writer.h"
 #include "common/rollout/rollout_chunk.h"
+#include "common/transport/writer.h"
+#include "learner/service/metrics_log.h"
 #include "learner/service/side_input.h"
 #include "proto/episode.pb.h"
 #include "tests/integration/process.h"
@@ -351,11 +352,10 @@ TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
   std::istringstream jsonl(testing::ReadText(dir / "runs" / run / "metrics.jsonl"));
   std::string line, last;
   while (std::getline(jsonl, line)) last = line;
-  EXPECT_NE(last.find("\"episode_bad_value\": " + std::to_string(want_side.episode_bad_value()) +
-                      ", \"status_unparsable\": " + std::to_string(want_side.status_unparsable()) +
-                      ", \"status_wrong_run\": " + std::to_string(want_side.status_wrong_run())),
-            std::string::npos)
-      << last;
+  const RejectedInput logged = ParseMetricsLine(last, "metrics.jsonl's last line").rejected();
+  EXPECT_EQ(logged.episode_bad_value(), want_side.episode_bad_value()) << last;
+  EXPECT_EQ(logged.status_unparsable(), want_side.status_unparsable()) << last;
+  EXPECT_EQ(logged.status_wrong_run(), want_side.status_wrong_run()) << last;
 }
 
 }  // namespace

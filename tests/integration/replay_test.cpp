@@ -18,6 +18,7 @@
 #include "common/error.h"
 #include "learner/replay/replay_stats.h"
 #include "learner/replay/rollout_files.h"
+#include "learner/service/metrics_log.h"
 #include "tests/integration/process.h"
 #include "tests/temp_dir.h"
 
@@ -111,11 +112,10 @@ TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
   const auto metrics = Lines(runs / run / "metrics.jsonl");
   ASSERT_EQ(metrics.size(), 2u);
   const std::string& last = metrics.back();
-  const size_t at = last.find("\"env_steps\": ");
-  ASSERT_NE(at, std::string::npos) << last;
-  const uint64_t env_steps = std::stoull(last.substr(at + 13));
+  const TrainingMetrics last_m = ParseMetricsLine(last, "metrics.jsonl's last line");
+  const uint64_t env_steps = static_cast<uint64_t>(last_m.env_steps());
   EXPECT_EQ(env_steps, 128u);
-  EXPECT_NE(last.find("\"active\": true"), std::string::npos) << last;
+  EXPECT_TRUE(last_m.recording().active()) << last;
   const RolloutStats st = ComputeRolloutStats(ListRolloutFiles({(runs / run / "rollouts").string()}));
   EXPECT_EQ(st.steps, env_steps);
   EXPECT_EQ(st.chunks, env_steps / 16);
@@ -174,11 +174,12 @@ TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
   EXPECT_NE(ReadText(dir / "publish.log").find("published "), std::string::npos) << ReadText(dir / "publish.log");
   const auto metrics2 = Lines(runs / run2 / "metrics.jsonl");
   ASSERT_EQ(metrics2.size(), 1u);
-  EXPECT_NE(metrics2[0].find("\"update\": 1,"), std::string::npos) << metrics2[0];
-  EXPECT_NE(metrics2[0].find("\"env_steps\": 64,"), std::string::npos) << metrics2[0];
-  EXPECT_NE(metrics2[0].find("\"wrong_run\": 0,"), std::string::npos) << metrics2[0];
-  EXPECT_NE(metrics2[0].find("\"stale\": 0,"), std::string::npos) << metrics2[0];
-  EXPECT_NE(metrics2[0].find("\"enabled\": false"), std::string::npos) << metrics2[0];
+  const TrainingMetrics first2 = ParseMetricsLine(metrics2[0], "the replayed run's first line");
+  EXPECT_EQ(first2.update(), 1u) << metrics2[0];
+  EXPECT_EQ(first2.env_steps(), 64) << metrics2[0];
+  EXPECT_EQ(first2.dropped().wrong_run(), 0u) << metrics2[0];
+  EXPECT_EQ(first2.dropped().stale(), 0u) << metrics2[0];
+  EXPECT_FALSE(first2.recording().enabled()) << metrics2[0];
   EXPECT_FALSE(fs::exists(runs / run2 / "rollouts")) << "replayed chunks are not recorded again";
 
   // 4. An episode as a video: one frame per stored step, readable by OpenCV.
@@ -280,11 +281,13 @@ TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
   const auto metrics = Lines(dir / "runs" / run / "metrics.jsonl");
   ASSERT_EQ(metrics.size(), 2u) << log;
   for (const auto& m : metrics) {
-    EXPECT_NE(m.find("\"enabled\": true, \"active\": false"), std::string::npos) << m;
-    EXPECT_NE(m.find("No space left on device"), std::string::npos) << m;
-    EXPECT_NE(m.find("\"chunks\": 1,"), std::string::npos) << m;  // the first fits, the second does not
+    const RecordingStatus rec = ParseMetricsLine(m, "metrics.jsonl").recording();
+    EXPECT_TRUE(rec.enabled()) << m;
+    EXPECT_FALSE(rec.active()) << m;
+    EXPECT_NE(rec.error().find("No space left on device"), std::string::npos) << m;
+    EXPECT_EQ(rec.chunks(), 1u) << m;  // the first fits, the second does not
   }
-  EXPECT_NE(metrics.back().find("\"env_steps\": 128,"), std::string::npos);
+  EXPECT_EQ(ParseMetricsLine(metrics.back(), "metrics.jsonl").env_steps(), 128);
   size_t logged = 0;
   for (size_t at = 0; (at = log.find("rollout recording stopped", at)) != std::string::npos; ++at) ++logged;
   EXPECT_EQ(logged, 1u) << log;
@@ -357,8 +360,10 @@ TEST(ReplayTest, RecordRolloutsFalseRecordsNothing) {
   ASSERT_TRUE(ExitedOk(status)) << ReadText(dir / "learner.log");
   const auto metrics = Lines(dir / "runs" / run / "metrics.jsonl");
   ASSERT_EQ(metrics.size(), 1u);
-  EXPECT_NE(metrics[0].find("\"recording\": {\"enabled\": false, \"active\": false, \"chunks\": 0,"), std::string::npos)
-      << metrics[0];
+  const RecordingStatus rec = ParseMetricsLine(metrics[0], "metrics.jsonl").recording();
+  EXPECT_FALSE(rec.enabled()) << metrics[0];
+  EXPECT_FALSE(rec.active()) << metrics[0];
+  EXPECT_EQ(rec.chunks(), 0u) << metrics[0];
   EXPECT_FALSE(fs::exists(dir / "runs" / run / "rollouts"));
 }
 

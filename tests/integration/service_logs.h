@@ -76,13 +76,15 @@ inline std::optional<ActingLine> ParseActingLine(const std::string& line) {
   return ActingLine{std::stoull(m[1]), static_cast<uint32_t>(std::stoul(m[2], nullptr, 16))};
 }
 
-// The unsigned number after "key": in one metrics.jsonl line (keys are distinct there; nested
-// ones like "dropped": {"stale": ...} are found by their own name).
+// The unsigned number after "key": in one metrics.jsonl line (protobuf's JSON: no space after the
+// colon, 64-bit integers quoted), found by its own name: the keys these tests look up are distinct
+// there, nested ones like "dropped":{"stale":...} included.
 inline std::optional<uint64_t> JsonNumber(const std::string& line, const std::string& key) {
-  const std::string needle = "\"" + key + "\": ";
+  const std::string needle = "\"" + key + "\":";
   const size_t at = line.find(needle);
   if (at == std::string::npos) return std::nullopt;
   const char* begin = line.c_str() + at + needle.size();
+  if (*begin == '"') ++begin;
   char* end = nullptr;
   const uint64_t v = std::strtoull(begin, &end, 10);
   if (end == begin) return std::nullopt;

@@ -1,5 +1,7 @@
-qs_add_test(test_learner gae_test.cpp ppo_loss_test.cpp optim_test.cpp minibatch_test.cpp ppo_config_test.cpp
-            ppo_updater_test.cpp memory_task_test.cpp golden_test.cpp checkpoint_store_test.cpp)
+# Mirrors learner/: ppo/ and optim/ beside the checkpoint store's and the training-level tests.
+qs_add_test(test_learner ppo/gae_test.cpp ppo/ppo_loss_test.cpp ppo/minibatch_test.cpp ppo/ppo_config_test.cpp
+            ppo/ppo_updater_test.cpp ppo/return_scale_test.cpp optim/optim_test.cpp memory_task_test.cpp
+            golden_test.cpp checkpoint_store_test.cpp)
 # The PPO tests take their experience from the production RolloutCollector (actor/service) over
 # the memory task (cue_memory_env.h), as training does: the test binary sits above both roles.
 target_link_libraries(test_learner PRIVATE qs_learner qs_actor_service)

@@ -135,6 +135,10 @@ void ExpectRestoreIsBitIdenticalAndTheNextUpdateMatches(const RunConfig& run) {
   a.updater.rng().GetState(sa);
   b.updater.rng().GetState(sb);
   EXPECT_TRUE(std::equal(sa, sa + 4, sb));
+  EXPECT_EQ(b.updater.return_scale().count(), a.updater.return_scale().count());
+  EXPECT_EQ(b.updater.return_scale().mean(), a.updater.return_scale().mean());
+  EXPECT_EQ(b.updater.return_scale().variance(), a.updater.return_scale().variance());
+  EXPECT_EQ(loaded->checkpoint.has_return_stats(), run.ppo().normalize_reward());
   EXPECT_EQ(back.update_count, 2);
   ASSERT_TRUE(back.rng.has_value());
   EXPECT_EQ(*back.rng, *ls.rng);
@@ -146,6 +150,7 @@ void ExpectRestoreIsBitIdenticalAndTheNextUpdateMatches(const RunConfig& run) {
   ASSERT_FALSE(ua.skipped);
   ASSERT_FALSE(ub.skipped);
   EXPECT_EQ(ua.learning_rate, ub.learning_rate);
+  EXPECT_EQ(ua.reward_scale, ub.reward_scale);
   EXPECT_EQ(ua.loss, ub.loss);
   EXPECT_EQ(ub.version, 3u);
   EXPECT_TRUE(SameBits(a.net.params(), b.net.params(), P));
@@ -154,6 +159,14 @@ void ExpectRestoreIsBitIdenticalAndTheNextUpdateMatches(const RunConfig& run) {
 
 TEST(CheckpointStoreTest, RestoreIsBitIdenticalAndTheNextUpdateMatches) {
   ExpectRestoreIsBitIdenticalAndTheNextUpdateMatches(ToyRun());
+}
+
+// With reward normalisation: the return statistics are in the checkpoint, so the resumed run
+// scales the next batch's rewards exactly as the uninterrupted one.
+TEST(CheckpointStoreTest, ReturnStatisticsAreRestoredAndTheNextUpdateMatches) {
+  RunConfig run = ToyRun();
+  run.mutable_ppo()->set_normalize_reward(true);
+  ExpectRestoreIsBitIdenticalAndTheNextUpdateMatches(run);
 }
 
 // In bf16 too: the checkpoint holds fp32 parameters, and the restored network rounds its bf16
@@ -378,6 +391,7 @@ TEST(CheckpointStoreTest, CheckCheckpointNamesEachInconsistency) {
             }).find("learner_rng is all zero"),
             std::string::npos);
   EXPECT_NE(broken([](Checkpoint& c) { c.clear_run(); }).find("no run config"), std::string::npos);
+  EXPECT_NE(broken([](Checkpoint& c) { c.mutable_return_stats()->set_m2(-1); }).find("return_stats"), std::string::npos);
   EXPECT_NE(broken([](Checkpoint& c) { c.mutable_weights()->mutable_layout(1)->set_name(c.weights().layout(0).name()); })
                 .find("appears twice"),
             std::string::npos);

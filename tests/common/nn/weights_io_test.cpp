@@ -98,9 +98,9 @@ TEST(WeightsIoTest, CorruptMessagesAreRejectedWithoutTouchingTheWeights) {
   EXPECT_EQ(b.params()[0], 123.0f);
 }
 
-// The shipped form: deploy/half-weights.py rounds every parameter to fp16 (nearest, ties to
-// even, as Eigen::half does), halves the file, and the one loader reads it back.
-TEST(WeightsIoTest, Fp16WeightsFromTheShippingScriptLoadAsTheRoundedValues) {
+// The shipped form: ToFp16Weights (qs-export weights --fp16) rounds every parameter to fp16
+// (nearest, ties to even), halves the file, and the one loader reads it back.
+TEST(WeightsIoTest, Fp16WeightsLoadAsTheRoundedValues) {
   const testing::TempDir tmp;
   PolicyNet a(Small());
   float* p = a.params();
@@ -111,8 +111,7 @@ TEST(WeightsIoTest, Fp16WeightsFromTheShippingScriptLoadAsTheRoundedValues) {
   std::copy(std::begin(special), std::end(special), p);
   const std::string in = tmp.path() + "/w.pb", out = tmp.path() + "/w16.pb";
   SaveWeightsFile(in, ToWeightsProto(a, 9));
-  const std::string script = std::string(QS_SOURCE_DIR) + "/deploy/half-weights.py";
-  ASSERT_EQ(std::system(("python3 " + script + " " + in + " " + out + " > /dev/null").c_str()), 0);
+  SaveWeightsFile(out, ToFp16Weights(LoadWeightsFile(in)));
   EXPECT_LT(std::filesystem::file_size(out), 0.6 * std::filesystem::file_size(in));
   PolicyNet b(Small());
   EXPECT_EQ(LoadWeightsProto(LoadWeightsFile(out), &b), 9u);
@@ -126,12 +125,22 @@ TEST(WeightsIoTest, Fp16WeightsFromTheShippingScriptLoadAsTheRoundedValues) {
   EXPECT_EQ(b.params()[0], 1.0f);
   EXPECT_EQ(b.params()[1], 1.0f + std::ldexp(1.0f, -9));
   EXPECT_GT(changed, a.num_params() / 2) << "nothing was rounded";
-  // Beyond fp16's range: an error naming the parameter, and no output file.
+  // The bit patterns themselves, little-endian: 1.0 is 0x3c00, 0.1 rounds to 0x2e66.
+  const PolicyWeights half = ToFp16Weights(ToWeightsProto(a, 9));
+  const std::string& bits = half.parameters_fp16();
+  EXPECT_EQ(static_cast<unsigned char>(bits[0]), 0x00);
+  EXPECT_EQ(static_cast<unsigned char>(bits[1]), 0x3c);
+  EXPECT_EQ(static_cast<unsigned char>(bits[14]), 0x66);
+  EXPECT_EQ(static_cast<unsigned char>(bits[15]), 0x2e);
+  // Beyond fp16's range, or fp16 already: an error naming the parameter or the problem.
   p[5] = 70000.0f;
-  SaveWeightsFile(in, ToWeightsProto(a, 9));
-  const std::string big = tmp.path() + "/big.pb";
-  EXPECT_NE(std::system(("python3 " + script + " " + in + " " + big + " 2> /dev/null").c_str()), 0);
-  EXPECT_FALSE(std::filesystem::exists(big));
+  try {
+    ToFp16Weights(ToWeightsProto(a, 9));
+    FAIL() << "70000 became an fp16 infinity";
+  } catch (const LayoutError& e) {
+    EXPECT_NE(std::string(e.what()).find("weights value 5"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ToFp16Weights(LoadWeightsFile(out)), LayoutError);
 }
 
 TEST(WeightsIoTest, Fp16MessagesWithBothFormsOrOddBytesAreRejected) {

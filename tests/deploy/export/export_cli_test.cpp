@@ -12,6 +12,8 @@
 #include "common/nn/weights_io.h"
 #include "deploy/export/policy_metadata.h"
 #include "deploy/export/policy_onnx.h"
+#include "learner/checkpoint_store.h"
+#include "learner/ppo/ppo_updater.h"
 #include "tests/deploy/export/export_check.h"
 #include "tests/integration/process.h"
 #include "tests/temp_dir.h"
@@ -118,6 +120,45 @@ TEST_F(ExportCliTest, RefusesBadFlags) {
                      "neither a weights file nor a model folder");
   fs::remove(model + "/weights.pb");
   ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "--policy", model, "--onnx", tmp_ / "m.onnx"}), "without weights.pb");
+}
+
+// qs-export weights: a checkpoint's weights as a weights file, in fp32 or fp16, read back by the
+// one loader; a weights file converted to fp16; bad input named, nothing written.
+TEST_F(ExportCliTest, WeightsFromACheckpointInFp32AndFp16) {
+  RunConfig cfg;
+  *cfg.mutable_network() = check::ReducedNetwork();
+  nn::PolicyNet net(nn::FromProto(cfg.network()));
+  check::SharpenPolicy(&net);
+  PpoUpdater updater(cfg.ppo(), &net);
+  updater.Restore(12, 98304);
+  const std::string ckpt = CheckpointStore(tmp_ / "ckpts", 1).Save(updater, cfg);
+  const Outcome fp32 = RunBinary({QS_EXPORT_BINARY, "weights", ckpt, tmp_ / "w.pb"});
+  ASSERT_EQ(fp32.code, 0) << fp32.out;
+  EXPECT_NE(fp32.out.find("policy v12 from " + ckpt + " (checkpoint: update 0, 98304 env steps), fp32"), std::string::npos)
+      << fp32.out;
+  nn::PolicyNet back(nn::FromProto(cfg.network()));
+  EXPECT_EQ(nn::LoadWeightsProto(nn::LoadWeightsFile(tmp_ / "w.pb"), &back), 12u);
+  EXPECT_TRUE(std::equal(net.params(), net.params() + net.num_params(), back.params()));
+
+  const Outcome fp16 = RunBinary({QS_EXPORT_BINARY, "weights", tmp_ / "w.pb", tmp_ / "w16.pb", "--fp16"});
+  ASSERT_EQ(fp16.code, 0) << fp16.out;
+  EXPECT_NE(fp16.out.find("(weights file), fp16"), std::string::npos) << fp16.out;
+  EXPECT_LT(fs::file_size(tmp_ / "w16.pb"), 0.6 * fs::file_size(tmp_ / "w.pb"));
+  EXPECT_EQ(nn::LoadWeightsProto(nn::LoadWeightsFile(tmp_ / "w16.pb"), &back), 12u);
+  for (int64_t i = 0; i < net.num_params(); ++i)
+    ASSERT_EQ(back.params()[i], static_cast<float>(Eigen::half(net.params()[i]))) << "parameter " << i;
+
+  ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "weights", tmp_ / "w16.pb", tmp_ / "w16b.pb", "--fp16"}),
+                     "fp16 parameters already");
+  std::ofstream(tmp_ / "junk.pb") << "not a protobuf at all";
+  ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "weights", tmp_ / "junk.pb", tmp_ / "x.pb"}),
+                     "is neither a checkpoint");
+  ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "weights", tmp_ / "w.pb"}), "give IN");
+  ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "weights", tmp_ / "w.pb", tmp_ / "no-such-folder/x.pb"}),
+                     "cannot be written");
+  ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "weigths", "a", "b"}), "unknown command 'weigths'");
+  EXPECT_FALSE(fs::exists(tmp_ / "x.pb"));
+  EXPECT_FALSE(fs::exists(tmp_ / "w16b.pb"));
 }
 
 // The run-config flags every binary shares (tests/integration/bad_command_line_test.cpp's cases).

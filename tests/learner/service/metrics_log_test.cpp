@@ -2,6 +2,9 @@
 // episode window, in one process: files written and read back.
 #include "learner/service/metrics_log.h"
 
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -101,21 +104,65 @@ TEST(MetricsLogTest, OneJsonLinePerUpdateAppendedAcrossSessionsAndTensorBoardEve
   }
   const auto lines = Lines(f.metrics());
   ASSERT_EQ(lines.size(), 2u);
-  EXPECT_EQ(lines[0], MetricsJson([&] {
-              TrainingMetrics first = m;
-              first.set_update(1);
-              first.set_env_steps(8192);
-              return first;
-            }()));
-  for (const char* key : {"\"update\": 2", "\"env_steps\": 16384", "\"policy_version\": 1", "\"grad_norm\": 12.5",
-                          "\"success_rate\": 0.5", "\"stale\": 2", "\"wall_time_s\": "}) {
-    EXPECT_NE(lines[1].find(key), std::string::npos) << key << " not in " << lines[1];
-  }
-  EXPECT_EQ(lines[1].front(), '{');
-  EXPECT_EQ(lines[1].back(), '}');
+  // Each line parses back, through the message's descriptor, to the message written (every
+  // field printed: unset and default compare equal).
+  TrainingMetrics first = m;
+  first.set_update(1);
+  first.set_env_steps(8192);
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equivalent(ParseMetricsLine(lines[0], "line 1"), first)) << lines[0];
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equivalent(ParseMetricsLine(lines[1], "line 2"), m)) << lines[1];
+  const TrainingMetrics second = ParseMetricsLine(lines[1], "line 2");
+  EXPECT_EQ(second.update(), 2u);
+  EXPECT_EQ(second.env_steps(), 16384);
+  EXPECT_FLOAT_EQ(second.grad_norm(), 12.5f);
+  EXPECT_FLOAT_EQ(second.episodes().success_rate(), 0.5f);
+  EXPECT_EQ(second.dropped().stale(), 2u);
+  EXPECT_EQ(ReadMetricsFile(f.metrics()).size(), 2u);
   int event_files = 0;
   for (const auto& e : fs::directory_iterator(f.tensorboard())) event_files += fs::file_size(e.path()) > 0;
   EXPECT_EQ(event_files, 2);  // one per session
+}
+
+// metrics.jsonl carries every field of TrainingMetrics and of the messages every line has, by
+// proto name, whatever its value (a reader never meets a missing key); validation only where set.
+TEST(MetricsLogTest, EveryLineCarriesEveryFieldByItsProtoName) {
+  TrainingMetrics m;
+  m.set_update(3);
+  google::protobuf::Struct doc;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(ToMetricsLine(m), &doc).ok());
+  const google::protobuf::Descriptor* d = TrainingMetrics::descriptor();
+  for (int i = 0; i < d->field_count(); ++i) {
+    const auto* field = d->field(i);
+    if (field->name() == "validation") {
+      EXPECT_EQ(doc.fields().count("validation"), 0u) << "no validation result, no key";
+      continue;
+    }
+    ASSERT_EQ(doc.fields().count(field->name()), 1u) << field->name();
+    if (field->type() != google::protobuf::FieldDescriptor::TYPE_MESSAGE) continue;
+    const auto& inner = doc.fields().at(field->name()).struct_value();
+    for (int j = 0; j < field->message_type()->field_count(); ++j)
+      EXPECT_EQ(inner.fields().count(field->message_type()->field(j)->name()), 1u)
+          << field->name() << "." << field->message_type()->field(j)->name();
+  }
+  m.mutable_validation()->set_policy_version(40);
+  m.mutable_validation()->set_success_256(0.625f);
+  const TrainingMetrics back = ParseMetricsLine(ToMetricsLine(m), "line");
+  EXPECT_EQ(back.validation().policy_version(), 40u);
+  EXPECT_FLOAT_EQ(back.validation().success_256(), 0.625f);
+}
+
+TEST(MetricsLogTest, ALineThatIsNotMetricsIsAnErrorNamingWhere) {
+  testing::TempDir tmp;
+  const std::string path = tmp / "metrics.jsonl";
+  std::ofstream(path) << ToMetricsLine(TrainingMetrics{}) << "\n\n{\"update\": 1, \"episodes\": 16}\n";
+  try {
+    ReadMetricsFile(path);
+    FAIL() << "the old flat format was read";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ":3: not a TrainingMetrics JSON line"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ParseMetricsLine("not json", "x"), IoError);
+  EXPECT_THROW(ReadMetricsFile(tmp / "missing.jsonl"), IoError);
 }
 
 TEST(MetricsLogTest, FillUpdateStatsCopiesTheUpdatesFigures) {
@@ -127,6 +174,7 @@ TEST(MetricsLogTest, FillUpdateStatsCopiesTheUpdatesFigures) {
   s.approx_kl = 0.01;
   s.learning_rate = 2.5e-4;
   s.samples_per_s = 900;
+  s.reward_scale = 0.125;
   TrainingMetrics m;
   FillUpdateStats(s, &m);
   EXPECT_EQ(m.policy_version(), 7u);
@@ -136,6 +184,7 @@ TEST(MetricsLogTest, FillUpdateStatsCopiesTheUpdatesFigures) {
   EXPECT_FLOAT_EQ(m.approx_kl(), 0.01f);
   EXPECT_FLOAT_EQ(m.learning_rate(), 2.5e-4f);
   EXPECT_FLOAT_EQ(m.samples_per_s(), 900.0f);
+  EXPECT_FLOAT_EQ(m.reward_scale(), 0.125f);
 }
 
 }  // namespace

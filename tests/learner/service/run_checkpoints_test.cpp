@@ -105,8 +105,8 @@ TEST(RunCheckpointsTest, WarmStartTakesTheWeightsAndTheProgressButFreshAdam) {
   nn::SaveWeightsFile(model + "/weights.pb", nn::ToWeightsProto(trained, 37));
   {
     std::ofstream m(model + "/metrics.jsonl");
-    m << "{\"update\": 39, \"policy_version\": 36, \"env_steps\": 319488}\n"
-      << "{\"update\": 40, \"policy_version\": 37, \"env_steps\": 327680, \"episodes\": 3}\n";
+    m << "{\"update\": \"39\", \"policy_version\": \"36\", \"env_steps\": \"319488\"}\n"
+      << "{\"update\": \"40\", \"policy_version\": \"37\", \"env_steps\": \"327680\", \"episodes\": {\"episodes\": 3}}\n";
   }
   nn::PolicyNet net(nn::FromProto(run.network()));
   PpoUpdater updater(run.ppo(), &net);
