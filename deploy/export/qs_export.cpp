@@ -5,6 +5,8 @@
 //   qs-export --policy runs/mr/checkpoints/weights.pb --config runs/mr/config.pbtxt --onnx mr.onnx
 //             [--episode DIR [--episode-seed S] [--episode-steps N]]
 //
+//   qs-export info WEIGHTS
+//       one line: the policy version, the parameters and their precision, the layout hash
 //   qs-export weights IN OUT [--fp16]
 //       the policy weights of IN (a learner checkpoint, ckpt-*.pb, or a weights file) as a weights
 //       file qs-eval reads; --fp16 stores them in half precision, the form models/ ships.
@@ -73,6 +75,24 @@ int WriteWeights(const std::vector<std::string>& args, bool fp16) {
   return 0;
 }
 
+// qs-export info: what a weights file holds, in one line (deploy/ship-policy.sh reads it).
+int DescribeWeights(const std::vector<std::string>& args) {
+  if (args.size() != 1) throw ConfigError("info: give one weights file (see --help)");
+  PolicyWeights w;
+  try {
+    w = nn::LoadWeightsFile(args[0]);
+  } catch (const IoError& e) {
+    throw ConfigError("info: " + std::string(e.what()));
+  }
+  if (w.layout_size() == 0) throw ConfigError("info: " + args[0] + " is not a weights file (no layout)");
+  const bool fp16 = w.has_parameters_fp16();
+  std::printf("%s: policy v%llu, %lld parameters in %s, layout hash 0x%016llx\n", args[0].c_str(),
+              static_cast<unsigned long long>(w.version()),
+              static_cast<long long>(fp16 ? w.parameters_fp16().size() / 2 : w.parameters_size()), fp16 ? "fp16" : "fp32",
+              static_cast<unsigned long long>(w.layout_hash()));
+  return 0;
+}
+
 int Main(int argc, char** argv) {
   CommandLine cli("qs-export",
                   "Writes a trained policy as an ONNX model of one env step (inputs: the observation, h, c;\n"
@@ -88,12 +108,14 @@ int Main(int argc, char** argv) {
   cli.Parse(argc, argv);
   if (cli.help()) {
     std::cout << cli.Usage();
-    std::cout << "\ncommands:\n  weights IN OUT [--fp16]    the weights of a checkpoint (ckpt-*.pb) or weights file IN as a weights file OUT\n";
+    std::cout << "\ncommands:\n  weights IN OUT [--fp16]    the weights of a checkpoint (ckpt-*.pb) or weights file IN as a weights file OUT\n"
+                 "  info WEIGHTS               what a weights file holds: version, parameters and their precision, layout\n";
     return 0;
   }
   if (!cli.positional().empty()) {
     const std::vector<std::string>& pos = cli.positional();
-    if (pos[0] != "weights") throw ConfigError("unknown command '" + pos[0] + "' (the only command is weights; see --help)");
+    if (pos[0] == "info") return DescribeWeights({pos.begin() + 1, pos.end()});
+    if (pos[0] != "weights") throw ConfigError("unknown command '" + pos[0] + "' (the commands are weights and info; see --help)");
     return WriteWeights({pos.begin() + 1, pos.end()}, cli.GetSwitch("--fp16"));
   }
   if (cli.GetSwitch("--fp16")) throw ConfigError("--fp16: only with the weights command");

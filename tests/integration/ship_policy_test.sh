@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # deploy/ship-policy.sh on a real policy folder (a tiny in-process training and its evaluation):
-# it refuses fp32 weights; with fp16 ones (deploy/half-weights.py) it gzips the episode records,
+# it refuses fp32 weights; with fp16 ones (qs-export weights --fp16) it gzips the episode records,
 # which qs-eval compare still reads, drops the SVGs, and reports the size; a folder over 16 MB is
 # refused with its largest file named; a missing or foreign weights file is named.
 #   ship_policy_test.sh SOURCE_DIR BIN_DIR
@@ -9,7 +9,7 @@ src=$1 bin=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-ship() { bash "$src/deploy/ship-policy.sh" "$@"; }
+ship() { bash "$src/deploy/ship-policy.sh" --bin "$bin" "$@"; }
 
 cat > "$work/tiny.pbtxt" <<'CFG'
 run_id: "tiny"
@@ -31,11 +31,11 @@ evaluate() {
 # fp32 weights: refused, nothing touched.
 evaluate rl-argmax
 if ship "$m" > "$work/out.log" 2>&1; then fail "fp32 weights were shipped"; fi
-grep -q "$m/weights.pb holds fp32 parameters; run deploy/half-weights.py" "$work/out.log" || { cat "$work/out.log"; fail "unclear fp32 error"; }
+grep -q "$m/weights.pb holds fp32 parameters; run qs-export weights $m/weights.pb OUT --fp16" "$work/out.log" || { cat "$work/out.log"; fail "unclear fp32 error"; }
 [ -f "$m/eval/rl-argmax-single-room/episodes.csv" ] || fail "a refused folder was changed"
 
 # fp16 weights, evaluated again: shipped.
-python3 "$src/deploy/half-weights.py" "$m/weights.pb" "$m/weights16.pb" > /dev/null && mv "$m/weights16.pb" "$m/weights.pb"
+"$bin/qs-export" weights "$m/weights.pb" "$m/weights16.pb" --fp16 > /dev/null && mv "$m/weights16.pb" "$m/weights.pb"
 rm -rf "$m/eval"
 evaluate rl-argmax
 evaluate rl-sampled-copy

@@ -148,6 +148,12 @@ TEST_F(ExportCliTest, WeightsFromACheckpointInFp32AndFp16) {
   for (int64_t i = 0; i < net.num_params(); ++i)
     ASSERT_EQ(back.params()[i], static_cast<float>(Eigen::half(net.params()[i]))) << "parameter " << i;
 
+  const Outcome info = RunBinary({QS_EXPORT_BINARY, "info", tmp_ / "w16.pb"});
+  EXPECT_EQ(info.code, 0) << info.out;
+  EXPECT_NE(info.out.find("policy v12, " + std::to_string(net.num_params()) + " parameters in fp16"), std::string::npos)
+      << info.out;
+  EXPECT_NE(RunBinary({QS_EXPORT_BINARY, "info", tmp_ / "w.pb"}).out.find("parameters in fp32"), std::string::npos);
+  ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "info", ckpt}), "info:");
   ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "weights", tmp_ / "w16.pb", tmp_ / "w16b.pb", "--fp16"}),
                      "fp16 parameters already");
   std::ofstream(tmp_ / "junk.pb") << "not a protobuf at all";
