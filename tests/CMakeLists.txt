@@ -18,6 +18,7 @@ add_subdirectory(actor)
 add_subdirectory(learner)
 add_subdirectory(integration)
 add_subdirectory(deploy)
+add_subdirectory(docs)  # checks of docs/ against the sources
 if(QS_PYTHON)
   add_subdirectory(python)  # the Python module (python/)
 endif()
