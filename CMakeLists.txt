@@ -38,7 +38,7 @@ find_package(spdlog REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(ZLIB REQUIRED)  # gzipped episode records of shipped policies (actor/eval/results_io.h)
 find_package(zstd REQUIRED)  # compressed observations in chunks (common/rollout/obs_codec.h)
-find_package(ONNX REQUIRED)  # qs-export writes ONNX with Debian's libonnx-dev (deploy/export)
+find_package(ONNX REQUIRED)  # qs-export writes ONNX with Debian's libonnx-dev (deploy/apps/export)
 find_package(dnnl REQUIRED)  # bf16 products on AVX512_BF16 with Debian's libdnnl-dev (common/nn/bf16_gemm.h)
 find_package(OpenSSL REQUIRED)  # checks of DDS Security keystores (common/transport/keystore.h)
 

@@ -23,6 +23,10 @@ pid_t SpawnLogged(const std::vector<std::string>& argv, const std::string& log_p
 // Returns the pid; IoError if the process cannot be started.
 pid_t SpawnWithOutput(const std::vector<std::string>& argv, int stdout_fd, int stderr_fd);
 
+// Runs argv (argv[0] a path) to completion; returns its exit code (-1 if it could not start or
+// died of a signal); stdout and stderr together go to *output when given.
+int RunToCompletion(const std::vector<std::string>& argv, std::string* output = nullptr);
+
 // A binary's --nice N (0..19, ConfigError naming the flag otherwise): lowers this thread's
 // scheduling priority. Call it before any thread starts: Linux's niceness is per thread, and the
 // threads created later (OpenMP's, DDS's, the evaluation's) inherit it. IoError if refused.

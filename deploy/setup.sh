@@ -15,7 +15,7 @@ packages=(
   zlib1g-dev   # gzipped episode records in shipped policy folders (actor/eval/results_io.h)
   libdnnl-dev   # oneDNN: the bf16 matrix products (network.precision, common/nn/bf16_gemm.h)
   ocl-icd-opencl-dev   # oneDNN's CMake config requires OpenCL; libdnnl-dev only recommends it
-  libonnx-dev   # qs-export: ONNX protobuf classes, checker and shape inference (deploy/export)
+  libonnx-dev   # qs-export: ONNX protobuf classes, checker and shape inference (deploy/apps/export)
   libssl-dev openssl   # DDS Security: keystore checks (common/transport/keystore.h), qs-keys
   libgtest-dev libgmock-dev
   python3-dev pybind11-dev python3-numpy python3-pytest   # the Python module (python/) and its tests

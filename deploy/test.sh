@@ -4,7 +4,7 @@
 # This is what CI runs (.ci/run).
 #   bash deploy/test.sh           Release build, every test, fuzzing QS_FUZZ_SECONDS (10) per target
 #   bash deploy/test.sh --asan    the same tests built with ASan + UBSan (build/asan; slow: see
-#                                 docs/reliability.md), with deploy/sanitizer.supp for third parties
+#                                 docs/reliability.md), with tests/sanitizer.supp for third parties
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -22,7 +22,7 @@ if [[ "${1:-}" == "--asan" ]]; then
   cmake --build --preset asan -j"$(nproc)"
   # Leaks: Cyclone's and OpenMP's runtime state that lives until exit is suppressed by name only.
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
-  export LSAN_OPTIONS="suppressions=$PWD/deploy/sanitizer.supp:print_suppressions=0"
+  export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizer.supp:print_suppressions=0"
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   ctest --preset asan --timeout 1500
   print_skip_reasons build/asan

@@ -1,5 +1,5 @@
 # qs_learner: PPO (GAE, minibatches, losses), optimiser, checkpoints, the service,
-# the rollout store; qs_replay: the learner-side parts of qs-replay (deploy/replay has the tool).
+# the rollout store; qs_replay: the learner-side parts of qs-replay (deploy/apps/replay has the tool).
 add_library(qs_learner STATIC
   checkpoint_store.cpp
   optim/adam.cpp

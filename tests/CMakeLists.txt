@@ -23,5 +23,6 @@ if(QS_PYTHON)
   add_subdirectory(python)  # the Python module (python/)
 endif()
 
-# The layering of docs/design.md §7 (actor and learner siblings over common), on the sources.
+# The layering of docs/design.md (actor and learner siblings over common; includes, CMake links,
+# no tests/ header outside tests/), on the sources.
 add_test(NAME Layering.ActorAndLearnerAreSiblingsOverCommon COMMAND bash ${PROJECT_SOURCE_DIR}/tests/layering.sh)

@@ -1,8 +1,8 @@
 # DDS transport: participant, typed writer / reader over the envelope, QoS profiles, topics.
-# The shipped profiles deploy/cyclonedds-*.xml are built in (TransportConfig.profile "local" /
+# The shipped profiles common/transport/profiles/cyclonedds-*.xml are built in (TransportConfig.profile "local" /
 # "multihost"), so a binary needs no file at run time; editing them re-runs CMake.
-set(qs_profile_local ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-local.xml)
-set(qs_profile_multihost ${PROJECT_SOURCE_DIR}/deploy/cyclonedds-multihost.xml)
+set(qs_profile_local ${PROJECT_SOURCE_DIR}/common/transport/profiles/cyclonedds-local.xml)
+set(qs_profile_multihost ${PROJECT_SOURCE_DIR}/common/transport/profiles/cyclonedds-multihost.xml)
 file(READ ${qs_profile_local} QS_PROFILE_LOCAL)
 file(READ ${qs_profile_multihost} QS_PROFILE_MULTIHOST)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${qs_profile_local} ${qs_profile_multihost})

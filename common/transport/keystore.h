@@ -1,4 +1,4 @@
-// DDS Security for one participant: a keystore made by qs-keys (deploy/qs-keys) and the identity
+// DDS Security for one participant: a keystore made by qs-keys (deploy/apps/keys/qs-keys) and the identity
 // in it that this process runs as (docs/reliability.md, "Security").
 //
 //   SecurityConfig sec{"runs/r1/keystore", "actor-3"};

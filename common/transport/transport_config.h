@@ -16,7 +16,7 @@ void ValidateTransport(const TransportConfig& cfg);
 // a partition wildcard such as '*' or '?'). ConfigError naming field otherwise.
 void ValidateRunId(const std::string& run_id, std::string_view field = "run_id");
 
-// The built-in copies of deploy/cyclonedds-{local,multihost}.xml (embedded at build time, so a
+// The built-in copies of common/transport/profiles/cyclonedds-{local,multihost}.xml (embedded at build time, so a
 // binary needs no files to find): name "local" or "multihost"; ConfigError otherwise.
 const std::string& BuiltinProfile(std::string_view name);
 

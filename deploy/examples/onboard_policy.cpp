@@ -29,7 +29,7 @@
 
 namespace {
 
-// The interface this program knows how to feed (deploy/export/policy_metadata.h, kFormat).
+// The interface this program knows how to feed (deploy/apps/export/policy_metadata.h, kFormat).
 constexpr const char* kFormat = "quadsearch-policy-step-1";
 
 struct Failure : std::runtime_error {

@@ -1,4 +1,4 @@
-// The hand-over of validation results from qs-train's validator (deploy/train/validator.h) to the
+// The hand-over of validation results from qs-train's validator (deploy/apps/train/validator.h) to the
 // learner, which reports each in the next update's TrainingMetrics (metrics.jsonl, TensorBoard,
 // qs/metrics): one file per evaluated checkpoint, <run>/validation/v<version, 12 digits>.pb, a
 // serialised ValidationResult written under a temporary name and renamed, so a reader sees it

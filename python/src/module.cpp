@@ -202,7 +202,7 @@ PYBIND11_MODULE(_quadsearch, m) {
       .def(
           "native_steps",
           [](VecEnvCore& c, int steps, uint64_t seed) {
-            // The benchmark's baseline (deploy/bench/pyenv_bench.py): BatchedEnv::Step in a C++
+            // The benchmark's baseline (deploy/apps/bench/pyenv_bench.py): BatchedEnv::Step in a C++
             // loop with uniform random actions, no Python per step. Returns seconds. The views
             // keep the values of the last Python step until the next one.
             if (c.closed()) throw qs::pyenv::ClosedError("native_steps: the vector env is closed");

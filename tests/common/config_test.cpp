@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "proto/config.pb.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -74,7 +74,7 @@ TEST(ConfigTest, OverrideErrorsNameTheKey) {
 }
 
 TEST(ConfigTest, LoadsFileAndReportsMissingFile) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::filesystem::path path = tmp / "config.pbtxt";
   {
     std::ofstream out(path);

@@ -32,8 +32,8 @@ endforeach()
 set_source_files_properties(${pb_sources} PROPERTIES OBJECT_DEPENDS "${pb_headers}")
 
 # transport_config.cpp resolves the built-in Cyclone profiles, as common/transport does.
-file(READ ${QS_ROOT}/deploy/cyclonedds-local.xml QS_PROFILE_LOCAL)
-file(READ ${QS_ROOT}/deploy/cyclonedds-multihost.xml QS_PROFILE_MULTIHOST)
+file(READ ${QS_ROOT}/common/transport/profiles/cyclonedds-local.xml QS_PROFILE_LOCAL)
+file(READ ${QS_ROOT}/common/transport/profiles/cyclonedds-multihost.xml QS_PROFILE_MULTIHOST)
 configure_file(${QS_ROOT}/common/transport/builtin_profiles.cpp.in ${CMAKE_BINARY_DIR}/builtin_profiles.cpp @ONLY)
 
 add_library(qs_fuzz_parsers STATIC ${pb_sources} ${CMAKE_BINARY_DIR}/builtin_profiles.cpp

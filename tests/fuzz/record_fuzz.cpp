@@ -10,11 +10,11 @@
 #include "common/error.h"
 #include "common/io/record_file.h"
 #include "proto/rollout_record.pb.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // One file per fuzzing process, rewritten for each input, in a folder removed at exit.
-  static const qs::testing::TempDir dir;
+  static const qs::io::TempDir dir;
   static const std::string path = dir / "input.rec";
   FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return 0;

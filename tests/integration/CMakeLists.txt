@@ -62,7 +62,7 @@ target_compile_definitions(test_replay_integration PRIVATE QS_LEARNER_BIN="$<TAR
                                                            QS_REPLAY_BIN="$<TARGET_FILE:qs-replay>")
 add_dependencies(test_replay_integration qs-learner qs-actor qs-replay)
 
-# deploy/campaign.sh end to end on two tiny presets: train, evaluate, skip what is done, stop
+# deploy/workflows/campaign.sh end to end on two tiny presets: train, evaluate, skip what is done, stop
 # with SIGTERM and go on from the saved state with the run folders gone (about 1-2 min).
 add_test(NAME Campaign.TrainsEvaluatesAndGoesOnFromItsResultsFolder
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/campaign_test.sh ${PROJECT_SOURCE_DIR}
@@ -82,7 +82,7 @@ add_test(NAME CompareCurves.MatchedStepMeansAndEpisodeLengths
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/compare_curves_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(CompareCurves.MatchedStepMeansAndEpisodeLengths PROPERTIES LABELS integration TIMEOUT 60)
 
-# deploy/ship-policy.sh on a tiny trained and evaluated policy folder: fp32 refused, records
+# deploy/workflows/ship-policy.sh on a tiny trained and evaluated policy folder: fp32 refused, records
 # gzipped and still read by qs-eval compare, SVGs dropped, the 16 MB limit enforced.
 add_test(NAME ShipPolicy.GzipsRecordsAndHoldsTheSizeLimit
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/ship_policy_test.sh ${PROJECT_SOURCE_DIR}

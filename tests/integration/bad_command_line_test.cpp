@@ -12,7 +12,7 @@
 
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -73,7 +73,7 @@ class BadCommandLineTest : public ::testing::Test {
     return cases;
   }
 
-  const testing::TempDir tmp_;
+  const io::TempDir tmp_;
   const fs::path dir_{tmp_.path()};
   const std::string domain_ = std::to_string(testing::DomainAt(23));
 };
@@ -148,11 +148,11 @@ TEST_F(BadCommandLineTest, QsBench) {
 TEST_F(BadCommandLineTest, SecurityFlagsNameTheBadFile) {
   const std::string ks = (dir_ / "keystore").string(), runs = (dir_ / "runs").string();
   std::string out;
-  ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "init", ks, "--run", "r"}, &out), 0) << out;
+  ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "init", ks, "--run", "r"}, &out), 0) << out;
   for (const char* id : {"learner", "actor-0", "monitor"}) {
-    ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "add", ks, id}, &out), 0) << out;
+    ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "add", ks, id}, &out), 0) << out;
   }
-  ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "add", ks, "actor-1", "--days", "-1"}, &out), 0) << out;  // expired
+  ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "add", ks, "actor-1", "--days", "-1"}, &out), 0) << out;  // expired
   const fs::path learner = fs::path(ks) / "identities/learner";
   fs::copy_file(learner / "permissions.xml", learner / "permissions.p7s", fs::copy_options::overwrite_existing);
   const std::string missing = (dir_ / "no-keystore").string();

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# deploy/campaign.sh with real processes on two tiny presets (loopback DDS): a campaign trains and
+# deploy/workflows/campaign.sh with real processes on two tiny presets (loopback DDS): a campaign trains and
 # evaluates every preset into one results folder; run again, it skips what is done; stopped with
 # SIGTERM, it saves the interrupted preset's state, and with the run folders gone (a fresh machine
 # with only the results folder) it goes on from that state by warm start to the budget.
@@ -24,7 +24,7 @@ EOF
 }
 preset base ""
 preset nopenalty "reward { time_penalty: 0 }"
-campaign() { bash "$src/deploy/campaign.sh" --bin "$bin" --runs-dir "$work/runs" --actors 1 --episodes 3 "$@"; }
+campaign() { bash "$src/deploy/workflows/campaign.sh" --bin "$bin" --runs-dir "$work/runs" --actors 1 --episodes 3 "$@"; }
 
 # 1. Both presets to 128 env steps (2 updates), then 3 episodes each, in each mode.
 campaign --out "$work/out" --budget 128 "$work/base.pbtxt" "$work/nopenalty.pbtxt" > "$work/first.log" 2>&1 ||
@@ -55,7 +55,7 @@ campaign --out "$work/out" --budget 128 "$work/base.pbtxt" "$work/nopenalty.pbtx
 # 3. Stopped mid-training: the state lands in the results folder; from there (run folders gone)
 #    the campaign goes on by warm start and finishes at the budget.
 # Started directly, not through the function, so that $! is the campaign's own pid.
-bash "$src/deploy/campaign.sh" --bin "$bin" --runs-dir "$work/runs" --actors 1 --episodes 3 \
+bash "$src/deploy/workflows/campaign.sh" --bin "$bin" --runs-dir "$work/runs" --actors 1 --episodes 3 \
   --out "$work/long" --budget 3200 --keep-weights-mb 0 "$work/base.pbtxt" > "$work/long.log" 2>&1 &
 pid=$!
 metrics="$work/runs/campaign-long-base/metrics.jsonl"

@@ -10,7 +10,7 @@
 #include "common/rollout/rollout_chunk.h"
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -20,7 +20,7 @@ using namespace std::chrono_literals;
 
 // Made before a test's KillChildrenOnExit, so that its folder outlives the test's processes.
 struct TinyRun {
-  testing::TempDir tmp;
+  io::TempDir tmp;
   fs::path dir;
   uint32_t domain;
   std::string run;

@@ -23,7 +23,7 @@
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
 #include "tests/rollout_payloads.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -79,7 +79,7 @@ void Publish(EnvelopeWriter& w, const std::vector<Bytes>& payloads) {
 TEST(HostileInputTest, GarbageOnEveryTopicIsCountedAndTrainingGoesOn) {
   const uint32_t domain = testing::DomainAt(22);
   const std::string run = "hostile";
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const fs::path dir(tmp.path());
   testing::KillChildrenOnExit children;  // a failed ASSERT leaves no process behind
   std::ofstream(dir / "tiny.pbtxt") << testing::TinyRunConfig(run, domain, 64 * 100000);

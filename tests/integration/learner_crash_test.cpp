@@ -14,7 +14,7 @@
 #include "learner/checkpoint_store.h"
 #include "learner/replay/rollout_files.h"
 #include "tests/integration/process.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -45,7 +45,7 @@ std::map<ChunkKey, int> Keys(const std::vector<std::string>& files) {
 }
 
 TEST(LearnerCrashTest, KilledMidUpdateItResumesFromAnIntactCheckpointAndNoChunkIsAcceptedTwice) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const fs::path dir(tmp.path());
   const uint32_t domain = CrashDomain();
   const std::string run = "it-crash", D = std::to_string(domain);

@@ -6,7 +6,7 @@
 // are trained on again. Everything is observed from outside: the learner's debug log (which
 // actor's chunks each update trained on), its metrics.jsonl and the actor's debug log.
 // Needs root (ip netns); skips otherwise.
-#include "tests/integration/netns.h"
+#include "deploy/apps/bench/netns_lan.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -23,7 +23,7 @@
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
 #include "tests/integration/service_logs.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -36,9 +36,9 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 TEST(NetnsTest, ThreeHostsTrainAndACutActorRejoins) {
   std::string why;
-  const auto lan = testing::NetnsLan::Create(testing::NetnsPrefix("cut"), 3, &why);
+  const auto lan = NetnsLan::Create(NetnsPrefix("cut"), 3, &why);
   if (!lan) GTEST_SKIP() << "three-namespace test skipped: " << why;
-  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const io::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
   const fs::path dir(tmp.path());
   const std::string run = "it-netns-" + std::to_string(getpid());
   // Declared after lan, so destroyed first: the test's own processes, then the namespaces.

@@ -51,35 +51,8 @@ inline pid_t SpawnStderrTo(const std::vector<std::string>& argv, const std::stri
   }
 }
 
-// Runs argv (argv[0] a path) to completion; returns its exit code (-1 if it could not start or
-// died of a signal); stdout and stderr together go to *output when given.
-inline int RunTool(const std::vector<std::string>& argv, std::string* output = nullptr) {
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) return -1;
-  pid_t pid = -1;
-  try {
-    pid = SpawnWithOutput(argv, fds[1], fds[1]);
-  } catch (const IoError&) {
-  }
-  close(fds[1]);
-  std::string out;
-  char buf[4096];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) != 0;) {
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) break;
-    out.append(buf, static_cast<size_t>(n));
-  }
-  close(fds[0]);
-  if (output) *output = out;
-  if (pid < 0) return -1;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 // Runs a shell command, returns its exit status and stdout + stderr.
-inline int Shell(const std::string& cmd, std::string* out) { return RunTool({"/bin/sh", "-c", cmd}, out); }
+inline int Shell(const std::string& cmd, std::string* out) { return RunToCompletion({"/bin/sh", "-c", cmd}, out); }
 
 // Waits up to timeout for pid to exit; returns its wait status, or -1 on timeout (still running).
 inline int WaitExit(pid_t pid, std::chrono::milliseconds timeout) {

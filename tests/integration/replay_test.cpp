@@ -20,7 +20,7 @@
 #include "learner/replay/rollout_files.h"
 #include "learner/service/metrics_log.h"
 #include "tests/integration/process.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -71,7 +71,7 @@ bool WaitForText(const fs::path& log, const std::string& text, std::chrono::seco
 }
 
 TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const fs::path dir(tmp.path());
   const uint32_t domain = ReplayDomain(10);
   const std::string run = "it-replay", run2 = "it-replay-2", D = std::to_string(domain);
@@ -257,7 +257,7 @@ pid_t SpawnWithSmallDisk(const std::vector<std::string>& argv, const std::string
 }
 
 TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const fs::path dir(tmp.path());
   const uint32_t domain = ReplayDomain(11);
   const std::string run = "it-disk-full", D = std::to_string(domain);
@@ -296,7 +296,7 @@ TEST(ReplayTest, ALearnerWhoseRolloutDiskFillsReportsItOnceAndKeepsTraining) {
 // With zstd chunks (the default codec) the store keeps them compressed, as received, and render
 // decodes them: one frame per stored step.
 TEST(ReplayTest, ZstdChunksAreStoredAsReceivedAndRender) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const fs::path dir(tmp.path());
   const uint32_t domain = ReplayDomain(14);
   const std::string run = "it-zstd", D = std::to_string(domain);
@@ -344,7 +344,7 @@ TEST(ReplayTest, ZstdChunksAreStoredAsReceivedAndRender) {
 }
 
 TEST(ReplayTest, RecordRolloutsFalseRecordsNothing) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const fs::path dir(tmp.path());
   const uint32_t domain = ReplayDomain(13);
   const std::string run = "it-no-recording", D = std::to_string(domain);

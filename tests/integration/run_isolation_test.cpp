@@ -22,7 +22,7 @@
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
 #include "tests/integration/service_logs.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -61,7 +61,7 @@ std::map<uint64_t, uint32_t> PublishedWeights(const fs::path& run_dir, const std
 }
 
 TEST(RunIsolationTest, TwoRunsOnOneDomainNeverSeeEachOther) {
-  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const io::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
   const fs::path dir(tmp.path());
   const uint32_t domain = testing::DomainAt(30);  // offsets 30..39: this suite's
   const std::string pid = std::to_string(getpid());

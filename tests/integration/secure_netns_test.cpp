@@ -28,12 +28,12 @@
 #include <thread>
 
 #include "tests/integration/learner_progress.h"
-#include "tests/integration/netns.h"
+#include "deploy/apps/bench/netns_lan.h"
 #include "tests/integration/packet_capture.h"
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
 #include "tests/integration/service_logs.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -52,7 +52,7 @@ const std::string kCertificatePattern = "-----BEGIN CERTIFICATE-----";
 
 class SecureRun {
  public:
-  SecureRun(const testing::NetnsLan& lan, fs::path dir, std::string run, std::string keystore)
+  SecureRun(const NetnsLan& lan, fs::path dir, std::string run, std::string keystore)
       : lan_(lan), dir_(std::move(dir)), run_(std::move(run)), keystore_(std::move(keystore)),
         env_{"QS_DDS_INTERFACE=eth0", "QS_DDS_LEARNER_HOST=" + lan.address(0)} {
     std::ofstream(dir_ / (run_ + ".pbtxt")) << testing::TinyRunConfig(run_, 0, 64 * 100000);
@@ -79,7 +79,7 @@ class SecureRun {
   }
   // A security_probe on host 2 with the given arguments, its output in *out; its exit code.
   int Probe(const std::vector<std::string>& args, const std::string& identity, std::string* out) const {
-    return testing::RunTool(ProbeCommand(args, identity), out);
+    return RunToCompletion(ProbeCommand(args, identity), out);
   }
   // The command of such a probe (no identity: an outsider without credentials).
   std::vector<std::string> ProbeCommand(const std::vector<std::string>& args, const std::string& identity) const {
@@ -103,7 +103,7 @@ class SecureRun {
   testing::KillChildrenOnExit children;
 
  private:
-  const testing::NetnsLan& lan_;
+  const NetnsLan& lan_;
   fs::path dir_;
   std::string run_, keystore_;
   std::vector<std::string> env_;
@@ -112,9 +112,9 @@ class SecureRun {
 
 TEST(SecureNetnsTest, OnlyTheRunsIdentitiesGetInAndTheWireIsEncrypted) {
   std::string why;
-  const auto lan = testing::NetnsLan::Create(testing::NetnsPrefix("sec"), 3, &why);
+  const auto lan = NetnsLan::Create(NetnsPrefix("sec"), 3, &why);
   if (!lan) GTEST_SKIP() << "secure namespace test skipped: " << why;
-  const testing::TempDir tmp(::testing::Test::HasFailure);
+  const io::TempDir tmp(::testing::Test::HasFailure);
   const fs::path dir(tmp.path());
   const std::string run = "it-sec-" + std::to_string(getpid());
 
@@ -143,7 +143,7 @@ TEST(SecureNetnsTest, OnlyTheRunsIdentitiesGetInAndTheWireIsEncrypted) {
   // 2. The secured run: one keystore, every process its own identity.
   const std::string keystore = (dir / "keystore").string();
   std::string out;
-  ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "run", keystore, "--actors", "2", "--run", run}, &out), 0) << out;
+  ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "run", keystore, "--actors", "2", "--run", run}, &out), 0) << out;
   SecureRun secured(*lan, dir, run, keystore);
   auto capture = std::make_unique<testing::PacketCapture>(lan->name(0));
   ASSERT_TRUE(capture->ok()) << capture->error();
@@ -159,8 +159,8 @@ TEST(SecureNetnsTest, OnlyTheRunsIdentitiesGetInAndTheWireIsEncrypted) {
   //    stranger's keystore (valid certificate and signed permissions, but of another CA), while
   //    a monitor identity on the same host listens.
   const std::string foreign = (dir / "foreign").string();
-  ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "init", foreign, "--run", run}, &out), 0) << out;
-  ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "add", foreign, "learner"}, &out), 0) << out;
+  ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "init", foreign, "--run", run}, &out), 0) << out;
+  ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "add", foreign, "learner"}, &out), 0) << out;
   const std::vector<std::string> foreign_learner = {"--keystore", foreign, "--identity", "learner"};
   std::vector<std::pair<std::string, pid_t>> intruders;  // log name, pid
   for (const char* mode : {"flood", "sniff"}) {

@@ -12,7 +12,7 @@
 
 #include "tests/integration/process.h"
 #include "tests/integration/run_helpers.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 TEST(SecureTrainTest, QsTrainSecureGivesEveryProcessItsIdentityAndOutsidersSeeNothing) {
-  const testing::TempDir tmp(::testing::Test::HasFailure);
+  const io::TempDir tmp(::testing::Test::HasFailure);
   const fs::path dir(tmp.path());
   const uint32_t domain = testing::DomainAt(40);  // offsets 40..49: this suite's
   const std::string run = "it-sectrain-" + std::to_string(getpid()), D = std::to_string(domain);

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# deploy/ship-policy.sh on a real policy folder (a tiny in-process training and its evaluation):
+# deploy/workflows/ship-policy.sh on a real policy folder (a tiny in-process training and its evaluation):
 # it refuses fp32 weights; with fp16 ones (qs-export weights --fp16) it gzips the episode records,
 # which qs-eval compare still reads, drops the SVGs, and reports the size; a folder over 16 MB is
 # refused with its largest file named; a missing or foreign weights file is named.
@@ -9,7 +9,7 @@ src=$1 bin=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-ship() { bash "$src/deploy/ship-policy.sh" --bin "$bin" "$@"; }
+ship() { bash "$src/deploy/workflows/ship-policy.sh" --bin "$bin" "$@"; }
 
 cat > "$work/tiny.pbtxt" <<'CFG'
 run_id: "tiny"

@@ -20,7 +20,7 @@
 #include "proto/metrics.pb.h"
 #include "proto/status.pb.h"
 #include "tests/integration/process.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -42,7 +42,7 @@ std::string TinyConfig(const std::string& run, uint32_t domain) {
 }
 
 TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
-  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const io::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
   const fs::path dir(tmp.path());
   const uint32_t domain = TestDomain();
   const std::string run = "it-three-updates-" + std::to_string(getpid());
@@ -155,7 +155,7 @@ std::string ReadFile(const std::filesystem::path& p) {
 TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   namespace fs = std::filesystem;
   using namespace std::chrono_literals;
-  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const io::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
   const fs::path dir(tmp.path());
   const uint32_t domain = TestDomain() + 1;
   const std::string run = "it-supervised-" + std::to_string(getpid());
@@ -222,7 +222,7 @@ namespace {
 TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   namespace fs = std::filesystem;
   using namespace std::chrono_literals;
-  const testing::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
+  const io::TempDir tmp(::testing::Test::HasFailure);  // kept when the test fails: "see <dir>"
   const fs::path dir(tmp.path());
   const uint32_t domain = TestDomain() + 2;
   const std::string run = "it-resume-" + std::to_string(getpid());

@@ -17,13 +17,13 @@
 #include "actor/env/batched_env.h"
 #include "actor/service/rollout_collector.h"
 #include "tests/learner/cue_memory_env.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
 
 namespace fs = std::filesystem;
-using qs::testing::TempDir;
+using qs::io::TempDir;
 
 RunConfig ToyRun(const std::string& precision = "fp32") {
   RunConfig run;

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""PyTorch baseline for `qs-bench nn` (deploy/bench/nn_bench.cpp): the thesis network in PyTorch
+"""PyTorch baseline for `qs-bench nn` (deploy/apps/bench/nn_bench.cpp): the thesis network in PyTorch
 (torch_policy.py), measured on the same shapes as our benchmark.
 
 Two modes:

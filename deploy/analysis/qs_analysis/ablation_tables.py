@@ -1,7 +1,7 @@
 """Writes the ablation study's tables (the thesis's Tables 5.2-5.5 layout, the thesis beside ours)
 and checks its three qualitative findings, each with a one-sided test, from a campaign's results.
 
-The study folder is what deploy/campaign.sh wrote: <row>/eval/<row>-<budget>-<mode>-multi-room/
+The study folder is what deploy/workflows/campaign.sh wrote: <row>/eval/<row>-<budget>-<mode>-multi-room/
 (qs-eval's summary.json and episodes.csv) for each row, and compare-<mode>/tests.csv (every row
 against the full policy). Rows are named as the presets in deploy/configs/ablations/. The
 findings' tests that are not against the full policy (depth against each other ablation; the full

@@ -16,7 +16,7 @@
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
 #include "tests/integration/process.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -77,7 +77,7 @@ class EvalCli : public ::testing::Test {
            " --set network.head_hidden=4";
   }
 
-  const testing::TempDir tmp_dir_;
+  const io::TempDir tmp_dir_;
   const fs::path tmp_{tmp_dir_.path()};
 };
 

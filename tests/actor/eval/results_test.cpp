@@ -12,7 +12,7 @@
 #include "actor/eval/results_io.h"
 #include "common/error.h"
 #include "common/stats.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -66,7 +66,7 @@ TEST(Summary, FollowsTable51Definitions) {
 }
 
 TEST(EpisodesCsv, RoundTripsExactly) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::string dir = tmp.path();
   const std::vector<EpisodeRecord> rs = {Record(1, 16, 0.03, 12, 1), Record(2, 16, 0.4, -1, 0)};
   WriteEpisodesCsv(dir + "/episodes.csv", rs);
@@ -87,7 +87,7 @@ TEST(EpisodesCsv, RoundTripsExactly) {
 }
 
 TEST(EpisodesCsv, RejectsTruncatedAndForeignFiles) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::string dir = tmp.path();
   WriteEpisodesCsv(dir + "/ok.csv", {Record(1, 8, 0.03, 5, 0), Record(2, 8, 0.03, 5, 0)});
   std::string text = ReadTextFile(dir + "/ok.csv");
@@ -108,7 +108,7 @@ TEST(EpisodesCsv, RejectsTruncatedAndForeignFiles) {
 // Shipped policy folders keep episodes.csv gzipped (gzip -9): read the same records back, and a
 // cut or foreign .gz is an error naming the file.
 TEST(EpisodesCsv, ReadsGzippedRecordsAndRejectsDamagedOnes) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::string dir = tmp.path();
   WriteEpisodesCsv(dir + "/episodes.csv", {Record(1, 16, 0.03, 12, 1), Record(2, 16, 0.4, -1, 0)});
   const std::string text = ReadTextFile(dir + "/episodes.csv");
@@ -155,7 +155,7 @@ TEST(EpisodesCsv, ReadsGzippedRecordsAndRejectsDamagedOnes) {
 }
 
 TEST(SummaryJson, IdentityReadsBack) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::string dir = tmp.path();
   const EvalSummary s = Summarize("greedy \"x\"", "multi-room", 0.05, {Record(1, 8, 0.03, 5, 0)});
   WriteSummaryJson(dir + "/summary.json", s, "  \"threads\": 2");
@@ -181,7 +181,7 @@ TEST(Table, HasTheLayoutOfTable51) {
 }
 
 TEST(StagedDir, AppearsOnlyWhenCommitted) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::string dir = tmp.path();
   {
     StagedDir d(dir + "/out/a");

@@ -13,7 +13,7 @@
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -84,7 +84,7 @@ TEST(Runner, ResultsDoNotDependOnTheThreadCount) {
 // A sampled network episode depends only on its world seed (and --sample-seed): not on the
 // thread count, the batch, or which other episodes share its group.
 TEST(Runner, SampledEpisodesDependOnlyOnTheirWorldSeed) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   RunConfig cfg;
   NetworkConfig& net_cfg = *cfg.mutable_network();
   net_cfg.set_conv1_channels(2);
@@ -139,7 +139,7 @@ TEST(Runner, EvalSeedsStayInTheEvaluationRange) {
 }
 
 TEST(Evaluate, WritesEveryFileIntoACommittedFolder) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const fs::path out = fs::path(tmp.path()) / "out";  // not there yet: Evaluate makes it
   EvaluateOptions o;
   o.config.mutable_scenario()->set_preset("multi-room");

@@ -10,7 +10,7 @@
 #include "actor/env/search_env.h"
 #include "common/config/scenario.h"
 #include "tests/actor/test_world_builder.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -69,7 +69,7 @@ TEST(EpisodeTraceTest, EveryStepIsRecordedAndEveryInvalidOneNamesWhatItHit) {
   }
 
   // The file: a header and one line per step, the invalid ones naming the solid.
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::string path = tmp.path() + "/steps.csv";
   WriteTraceCsv(path, {rows});
   std::ifstream in(path);

@@ -7,12 +7,12 @@
 #include <fstream>
 
 #include "common/error.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs::io {
 namespace {
 
-using testing::TempDir;
+using io::TempDir;
 
 TEST(PosixFileTest, WriteFileAtomicallyReplacesAndLeavesNoTemp) {
   TempDir dir;

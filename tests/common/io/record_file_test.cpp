@@ -14,12 +14,12 @@
 #include "common/error.h"
 #include "common/io/crc32c.h"
 #include "common/random.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs::io {
 namespace {
 
-using testing::TempDir;
+using io::TempDir;
 
 std::string ReadBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -13,12 +13,12 @@
 #include "common/error.h"
 #include "common/io/record_file.h"
 #include "proto/tensorboard.pb.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs::io {
 namespace {
 
-using testing::TempDir;
+using io::TempDir;
 
 std::vector<tb::Event> ReadEvents(const std::string& path, std::vector<RecordProblem>* problems = nullptr) {
   RecordReader reader(path);

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "common/error.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs::nn {
 namespace {
@@ -49,7 +49,7 @@ TEST(WeightsIoTest, RoundTripThroughMessageAndFile) {
   EXPECT_EQ(LoadWeightsProto(msg, &b), 42u);
   EXPECT_TRUE(std::equal(a.params(), a.params() + a.num_params(), b.params()));
 
-  const qs::testing::TempDir tmp;
+  const qs::io::TempDir tmp;
   const std::string path = tmp / "weights.pb";
   SaveWeightsFile(path, msg);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
@@ -101,7 +101,7 @@ TEST(WeightsIoTest, CorruptMessagesAreRejectedWithoutTouchingTheWeights) {
 // The shipped form: ToFp16Weights (qs-export weights --fp16) rounds every parameter to fp16
 // (nearest, ties to even), halves the file, and the one loader reads it back.
 TEST(WeightsIoTest, Fp16WeightsLoadAsTheRoundedValues) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   PolicyNet a(Small());
   float* p = a.params();
   // Ties between fp16 neighbours (1 + 2^-11 rounds down to even, 1 + 3 * 2^-11 up), an fp16

@@ -15,7 +15,7 @@
 #include "common/transport/participant.h"
 #include "common/transport/writer.h"
 #include "tests/integration/process.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -33,12 +33,12 @@ void Write(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios:
 class KeystoreTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    tmp_ = new testing::TempDir();
+    tmp_ = new io::TempDir();
     std::string out;
-    ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "run", ks(), "--actors", "1", "--run", "kt"}, &out), 0) << out;
-    ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "add", ks(), "actor-9", "--days", "-1"}, &out), 0) << out;
-    ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "init", other(), "--run", "kt"}, &out), 0) << out;
-    ASSERT_EQ(testing::RunTool({QS_KEYS_BIN, "add", other(), "actor-0"}, &out), 0) << out;
+    ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "run", ks(), "--actors", "1", "--run", "kt"}, &out), 0) << out;
+    ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "add", ks(), "actor-9", "--days", "-1"}, &out), 0) << out;
+    ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "init", other(), "--run", "kt"}, &out), 0) << out;
+    ASSERT_EQ(RunToCompletion({QS_KEYS_BIN, "add", other(), "actor-0"}, &out), 0) << out;
   }
   static void TearDownTestSuite() {
     delete tmp_;
@@ -62,9 +62,9 @@ class KeystoreTest : public ::testing::Test {
     }
     return "";
   }
-  static testing::TempDir* tmp_;
+  static io::TempDir* tmp_;
 };
-testing::TempDir* KeystoreTest::tmp_ = nullptr;
+io::TempDir* KeystoreTest::tmp_ = nullptr;
 
 TEST_F(KeystoreTest, EveryIdentityOfARunChecks) {
   for (const char* id : {"learner", "actor-0", "monitor", "replay", "recorder"}) EXPECT_EQ(Error(id), "") << id;

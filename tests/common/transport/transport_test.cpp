@@ -172,7 +172,7 @@ TEST(TransportConfigTest, ProfilesResolveToCycloneConfigurations) {
   EXPECT_NE(CycloneConfig(cfg).find("<MaxMessageSize>65500B</MaxMessageSize>"), std::string::npos);
   cfg.set_profile("multihost");
   EXPECT_NE(CycloneConfig(cfg).find("QS_DDS_INTERFACE"), std::string::npos);
-  cfg.set_profile("deploy/cyclonedds-local.xml");  // tests run in the source tree
+  cfg.set_profile("common/transport/profiles/cyclonedds-local.xml");  // tests run in the source tree
   EXPECT_EQ(CycloneConfig(cfg).rfind("file:///", 0), 0u);
   cfg.set_profile("/nonexistent/cyclone.xml");
   EXPECT_THROW(CycloneConfig(cfg), ConfigError);

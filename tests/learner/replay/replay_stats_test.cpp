@@ -8,12 +8,12 @@
 #include <fstream>
 
 #include "common/error.h"
-#include "deploy/replay/replay_render.h"
+#include "deploy/apps/replay/replay_render.h"
 #include "learner/replay/rollout_files.h"
 #include "learner/replay/rollout_store.h"
 #include "tests/integration/process.h"
 #include "tests/learner/replay/fake_rollouts.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 using testing::FakeChunk;
 using testing::FakeEpisode;
 using testing::FilesEndingWith;
-using testing::TempDir;
+using io::TempDir;
 
 using testing::Shell;
 

@@ -21,7 +21,7 @@
 #include "learner/replay/replay_stats.h"
 #include "learner/replay/rollout_files.h"
 #include "tests/learner/replay/fake_rollouts.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 using testing::FakeChunk;
 using testing::FakeEpisode;
 using testing::FilesEndingWith;
-using testing::TempDir;
+using io::TempDir;
 
 RunConfig TestRun() {
   RunConfig run;

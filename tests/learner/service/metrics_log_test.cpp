@@ -16,7 +16,7 @@
 #include "common/config/text_config.h"
 #include "common/error.h"
 #include "learner/service/run_folder.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -31,7 +31,7 @@ std::vector<std::string> Lines(const std::string& path) {
 }
 
 TEST(RunFolderTest, CreatesTheLayoutAndWritesTheConfig) {
-  testing::TempDir tmp;
+  io::TempDir tmp;
   RunConfig cfg;
   cfg.set_run_id("folder-test");
   cfg.mutable_ppo()->set_n_epochs(3);
@@ -45,7 +45,7 @@ TEST(RunFolderTest, CreatesTheLayoutAndWritesTheConfig) {
 }
 
 TEST(RunFolderTest, AnUnwritableFolderIsAnIoErrorNamingIt) {
-  testing::TempDir tmp;
+  io::TempDir tmp;
   std::ofstream(tmp / "file") << "x";  // a file where a folder should go
   try {
     RunFolder::Create(tmp / "file/run", RunConfig{});
@@ -82,7 +82,7 @@ TEST(EpisodeWindowTest, MeansOfTheEpisodesSinceTheLastClear) {
 }
 
 TEST(MetricsLogTest, OneJsonLinePerUpdateAppendedAcrossSessionsAndTensorBoardEvents) {
-  testing::TempDir tmp;
+  io::TempDir tmp;
   const RunFolder f = RunFolder::Create(tmp / "run", RunConfig{});
   TrainingMetrics m;
   m.set_update(1);
@@ -152,7 +152,7 @@ TEST(MetricsLogTest, EveryLineCarriesEveryFieldByItsProtoName) {
 }
 
 TEST(MetricsLogTest, ALineThatIsNotMetricsIsAnErrorNamingWhere) {
-  testing::TempDir tmp;
+  io::TempDir tmp;
   const std::string path = tmp / "metrics.jsonl";
   std::ofstream(path) << ToMetricsLine(TrainingMetrics{}) << "\n\n{\"update\": 1, \"episodes\": 16}\n";
   try {

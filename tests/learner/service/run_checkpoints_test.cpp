@@ -15,7 +15,7 @@
 #include "common/nn/weights_io.h"
 #include "learner/ppo/ppo_updater.h"
 #include "learner/service/run_folder.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -37,7 +37,7 @@ RunConfig TinyRun() {
 
 // A tiny run's folder, network and updater.
 struct TinyLearner {
-  testing::TempDir tmp;
+  io::TempDir tmp;
   RunConfig run = TinyRun();
   RunFolder f = RunFolder::Create(tmp / "run", run);
   nn::PolicyNet net{nn::FromProto(run.network())};
@@ -96,7 +96,7 @@ TEST(RunCheckpointsTest, ResumeWithoutACheckpointIsAnIoError) {
 
 // A model folder as models/NAME ships it: the weights, their version, and the learning curve.
 TEST(RunCheckpointsTest, WarmStartTakesTheWeightsAndTheProgressButFreshAdam) {
-  testing::TempDir tmp;
+  io::TempDir tmp;
   const RunConfig run = TinyRun();
   nn::PolicyNet trained(nn::FromProto(run.network()));
   for (int64_t i = 0; i < trained.num_params(); ++i) trained.params()[i] += 0.002f * static_cast<float>(i % 5);
@@ -119,7 +119,7 @@ TEST(RunCheckpointsTest, WarmStartTakesTheWeightsAndTheProgressButFreshAdam) {
 }
 
 TEST(RunCheckpointsTest, WarmStartErrorsNameTheMissingFile) {
-  testing::TempDir tmp;
+  io::TempDir tmp;
   const RunConfig run = TinyRun();
   nn::PolicyNet net(nn::FromProto(run.network()));
   PpoUpdater updater(run.ppo(), &net);

@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "common/error.h"
-#include "tests/temp_dir.h"
+#include "common/io/temp_dir.h"
 
 namespace qs {
 namespace {
@@ -23,7 +23,7 @@ ValidationResult Result(uint64_t version, float success_256) {
 }
 
 TEST(ValidationResultsTest, TheNewestAboveWhatWasReported) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::string dir = tmp / "validation";
   EXPECT_FALSE(NewestValidationResult(dir, 0)) << "no folder yet: nothing to report";
   WriteValidationResult(dir, Result(10, 0.25f));
@@ -43,7 +43,7 @@ TEST(ValidationResultsTest, TheNewestAboveWhatWasReported) {
 }
 
 TEST(ValidationResultsTest, ADamagedFileIsNotReportedAndStopsNothing) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   const std::string dir = tmp / "validation";
   WriteValidationResult(dir, Result(10, 0.25f));
   std::ofstream(dir + "/v000000000020.pb") << "\x0a\x10" "abc";  // a field of 16 bytes cut at 3
@@ -52,7 +52,7 @@ TEST(ValidationResultsTest, ADamagedFileIsNotReportedAndStopsNothing) {
 }
 
 TEST(ValidationResultsTest, AnUnwritableFolderIsAnIoErrorNamingIt) {
-  const testing::TempDir tmp;
+  const io::TempDir tmp;
   std::ofstream(tmp / "file") << "x";
   try {
     WriteValidationResult(tmp / "file/validation", Result(1, 0));
