@@ -6,6 +6,7 @@
 #include <exception>
 #include <filesystem>
 #include <sstream>
+#include <stdexcept>
 #include <string_view>
 
 #include "common/config/text_config.h"
@@ -18,8 +19,17 @@ CommandLine::CommandLine(std::string program, std::string summary)
 
 void CommandLine::AddFlag(const std::string& name, const std::string& metavar, const std::string& help,
                           const std::string& default_value) {
+  // The help text is this table: a default said twice, or a flag declared twice, is a bug of
+  // the binary, caught by the test that runs every binary's --help.
+  if (!default_value.empty() && help.find("default") != std::string::npos)
+    throw std::logic_error(program_ + " " + name + ": the help text states a default and so does the flag");
+  if (flags_.count(name)) throw std::logic_error(program_ + " " + name + ": declared twice");
   order_.push_back(name);
   flags_[name] = Flag{metavar, help, default_value, false, false};
+}
+
+void CommandLine::AddLogLevelFlag(const std::string& default_level) {
+  AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", default_level);
 }
 
 void CommandLine::AddRepeated(const std::string& name, const std::string& metavar, const std::string& help) {
@@ -88,7 +98,9 @@ std::string CommandLine::Usage() const {
     if (!f.default_value.empty()) os << " (default " << f.default_value << ")";
     os << "\n";
   }
-  os << "  --help                       this text\n";
+  std::string help = "  --help";
+  help.resize(28, ' ');
+  os << help << " this text\n";
   return os.str();
 }
 

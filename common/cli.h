@@ -22,7 +22,10 @@ class CommandLine {
  public:
   CommandLine(std::string program, std::string summary);
 
-  // A flag taking a value; default_value empty means "not set unless given".
+  // A flag taking a value; default_value empty means "not set unless given". Usage() prints
+  // "(default V)" after the help, so the help text itself must not name a default then
+  // (std::logic_error); a default that depends on the machine (its cores) is said in words in the
+  // help and computed by the binary, so that --help reads the same everywhere.
   void AddFlag(const std::string& name, const std::string& metavar, const std::string& help,
                const std::string& default_value = "");
   // A flag that may be given several times (collects values in order).
@@ -30,6 +33,8 @@ class CommandLine {
   // A boolean switch.
   void AddSwitch(const std::string& name, const std::string& help);
   void AddRunConfigFlags();
+  // --log-level LEVEL, the same in every binary (SetupLogging, common/logging.h, reads it).
+  void AddLogLevelFlag(const std::string& default_level = "info");
 
   // ConfigError for an unknown flag, a missing value or a repeated single flag. Arguments not
   // starting with "--" are positional.

@@ -3,7 +3,7 @@
 # binaries the README names, writes pictures of a world of each scenario to runs/demo/, and trains
 # the thesis's policy on the single-room scenario with one learner and one actor per spare core
 # over loopback DDS for a short first budget (4 PPO updates, a few minutes). Extra arguments go to
-# qs-train (e.g. --steps 2000000 for a real run, --config deploy/configs/multi-room.pbtxt).
+# qs-train (e.g. --env-steps 2000000 for a real run, --config deploy/configs/multi-room.pbtxt).
 # A second run gets a run folder of its own (qs-train names it and says so); --run NAME --resume
 # continues an earlier one. At the end qs-train prints the run folder, the last window's figures
 # and the commands that come next (TensorBoard, qs-eval).

@@ -26,3 +26,5 @@ endif()
 # The layering of docs/design.md (actor and learner siblings over common; includes, CMake links,
 # no tests/ header outside tests/), on the sources.
 add_test(NAME Layering.ActorAndLearnerAreSiblingsOverCommon COMMAND bash ${PROJECT_SOURCE_DIR}/tests/layering.sh)
+# A lean clone: no tracked file over 16 MB, models/ under 64 MB, no video over 1 MiB, records gzipped.
+add_test(NAME Repository.StaysLeanToClone COMMAND bash ${PROJECT_SOURCE_DIR}/tests/lean_clone_test.sh ${PROJECT_SOURCE_DIR})

@@ -2,6 +2,7 @@
 // and compares evaluations with the thesis's significance tests. See docs/evaluation.md.
 //
 //   qs-eval --policy greedy --scenario multi-room --episodes 200 [--seed-base S] [--out DIR] [--threads N]
+//   qs-eval --policy models/multi-room [--argmax]      a network samples its actions unless --argmax
 //   qs-eval compare DIR... [--out DIR]
 #include <unistd.h>
 
@@ -17,6 +18,7 @@
 #include "common/cli.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
+#include "common/logging.h"
 #include "common/process.h"
 
 namespace qs {
@@ -35,17 +37,19 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--name", "NAME", "method name in tables and the folder name (default: random, greedy, checkpoint file stem)");
   cli.AddFlag("--batch", "K", "network: envs per batched Act call", "8");
   cli.AddFlag("--media", "N", "trajectory figure and MP4 video for the first N episodes", "1");
-  cli.AddSwitch("--sample", "network: sample actions from the policy instead of taking the argmax");
+  cli.AddSwitch("--argmax", "network: take the most probable action instead of sampling (the headline results sample)");
   cli.AddFlag("--sample-seed", "S", "network: seed of the sampling streams (one per episode, with its world seed)", "1");
   cli.AddSwitch("--no-plots", "skip the gnuplot figures");
   cli.AddFlag("--nice", "N", "scheduling niceness, 0..19 (qs-train --eval-every evaluates at 19)", "0");
   cli.AddSwitch("--trace", "also write steps.csv: every step's action, pose and, for an invalid action, what it hit");
   cli.AddRunConfigFlags();
+  cli.AddLogLevelFlag();
   cli.Parse(argc, argv);
   if (cli.help()) {
     std::cout << cli.Usage();
     return 0;
   }
+  SetupLogging("qs-eval", cli.Get("--log-level"));
   SetNiceness(cli.GetInt("--nice"));  // before any evaluation thread exists
   const auto& pos = cli.positional();
   std::vector<std::string> warnings;
@@ -77,7 +81,8 @@ int Main(int argc, char** argv) {
     } else if (!o.config.scenario().has_preset() && !o.config.scenario().has_n_rooms()) {
       throw ConfigError("--scenario: required (single-room, multi-room or varying-doorway) unless the config sets one");
     }
-    o.policy.sample = cli.GetSwitch("--sample");
+    // Sampled by default: the mode of the thesis's headline rows and of every headline result here.
+    o.policy.sample = !cli.GetSwitch("--argmax");
     o.policy.sample_seed = cli.GetU64("--sample-seed");
     o.policy.batch = cli.GetInt("--batch");
     if (cli.Has("--name")) o.policy.name = cli.Get("--name");

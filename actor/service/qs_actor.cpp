@@ -26,7 +26,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--envs", "K", "environments in this process", "4");
   cli.AddFlag("--threads", "N", "threads for env stepping and the policy network (one per core given to this actor)", "1");
   cli.AddFlag("--nice", "N", "scheduling niceness, 0..19 (qs-train gives 10: see deploy/apps/train/launcher.h)", "0");
-  cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
+  cli.AddLogLevelFlag();
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
   if (cli.help()) {

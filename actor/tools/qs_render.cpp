@@ -23,6 +23,7 @@
 #include "common/cli.h"
 #include "common/config/run_config.h"
 #include "common/error.h"
+#include "common/logging.h"
 #include "common/random.h"
 
 namespace qs {
@@ -79,18 +80,20 @@ int Main(int argc, char** argv) {
   CommandLine cli("qs-render", "Generates worlds, flies one random episode in each, writes PNG pictures.");
   cli.AddFlag("--scenario", "NAME", "single-room | multi-room | varying-doorway (default: all three, or the config's)");
   cli.AddFlag("--seed", "S", "world seed", "1");
-  cli.AddFlag("--steps", "N", "steps of the random episode (at most env.max_steps)", "512");
+  cli.AddFlag("--episode-steps", "N", "steps of the random episode (at most env.max_steps)", "512");
   cli.AddFlag("--out", "DIR", "output folder", "runs/render");
   cli.AddRunConfigFlags();
+  cli.AddLogLevelFlag();
   cli.Parse(argc, argv);
   if (cli.help()) {
     std::cout << cli.Usage();
     return 0;
   }
+  SetupLogging("qs-render", cli.Get("--log-level"));
   RunConfig cfg = cli.LoadRunConfig();
   const uint64_t seed = cli.GetU64("--seed");
-  const int steps = cli.GetInt("--steps");
-  if (steps < 0) throw ConfigError("--steps " + std::to_string(steps) + ": must be >= 0");
+  const int steps = cli.GetInt("--episode-steps");
+  if (steps < 0) throw ConfigError("--episode-steps " + std::to_string(steps) + ": must be >= 0");
   std::vector<std::string> scenarios;
   if (cli.Has("--scenario")) scenarios = {cli.Get("--scenario")};
   else if (cfg.scenario().has_preset() || cfg.scenario().has_n_rooms()) scenarios = {""};

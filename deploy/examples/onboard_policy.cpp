@@ -186,7 +186,15 @@ int Run(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (a == "--print") print = true;
-    else if (a.rfind("--", 0) == 0) throw Failure(a + ": unknown flag (usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print])");
+    else if (a == "--help") {
+      std::printf("usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print]\n"
+                  "Steps an exported policy (qs-export) over a recorded reference run with OpenCV's dnn and checks\n"
+                  "every action against the one PolicyNet took (exit 0 if all match).\n\n"
+                  "  --threads N   OpenCV's threads (unless given: OpenCV's own choice)\n"
+                  "  --print       print every step's action and value\n"
+                  "  --help        this text\n");
+      return 0;
+    } else if (a.rfind("--", 0) == 0) throw Failure(a + ": unknown flag (usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print])");
     else pos.push_back(a);
   }
   if (pos.size() != 2) throw Failure("usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print]");

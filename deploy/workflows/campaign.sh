@@ -145,7 +145,7 @@ for preset in "${presets[@]}"; do
     fi
     echo "| $(date -u +%Y-%m-%dT%H:%MZ) | $how | $prior |" >> "$dest/sessions.md"
     rc=0
-    run_child "$bin/qs-train" "${args[@]}" --runs-dir "$runs_dir" --actors "$actors" --steps "$budget" || rc=$?
+    run_child "$bin/qs-train" "${args[@]}" --runs-dir "$runs_dir" --actors "$actors" --env-steps "$budget" || rc=$?
     save_state "$runs_dir/$run" "$dest" "$prior"
     if (( stopping )); then
       echo "campaign: stopped during $name; its state is in $dest (run the same command to go on)"
@@ -160,7 +160,7 @@ for preset in "${presets[@]}"; do
     summary="$dest/eval/$name-$blabel-$mode-$scenario/summary.json"
     [ -f "$summary" ] && continue
     flags=()
-    [ "$mode" = sampled ] && flags=(--sample)
+    [ "$mode" = argmax ] && flags=(--argmax)
     echo "campaign: $name: evaluating ($mode) on $episodes episodes of $scenario"
     rc=0
     run_child "$bin/qs-eval" --policy "$dest" --scenario "$scenario" --episodes "$episodes" \

@@ -17,7 +17,7 @@ int Main(int argc, char** argv) {
   CommandLine cli("qs-learner", "Owns run NAME: publishes its config and weights, trains PPO on the chunks actors send.");
   cli.AddRunConfigFlags();
   cli.AddFlag("--run", "NAME", "run id (overrides run_id); the DDS partition");
-  cli.AddFlag("--steps", "N", "env steps to train for (overrides ppo.total_steps)");
+  cli.AddFlag("--env-steps", "N", "env steps to train for (overrides ppo.total_steps)");
   cli.AddFlag("--runs-dir", "DIR", "where run folders live", "runs");
   cli.AddFlag("--checkpoint-every", "N", "save a checkpoint every N updates", "10");
   cli.AddFlag("--keep-checkpoints", "N", "checkpoints kept (the newest)", "5");
@@ -25,7 +25,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--warm-start", "DIR", "start from a model folder's weights and progress (models/NAME), Adam afresh");
   cli.AddSwitch("--from-replay",
                 "train on chunks from `qs-replay publish`: any policy version accepted, nothing recorded");
-  cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
+  cli.AddLogLevelFlag();
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
   if (cli.help()) {
@@ -40,7 +40,7 @@ int Main(int argc, char** argv) {
                : !opt.warm_start.empty() ? cli.LoadRunConfigOr(opt.warm_start + "/config.pbtxt")
                                           : cli.LoadRunConfig();
   if (cli.Has("--run")) opt.config.set_run_id(cli.Get("--run"));
-  if (cli.Has("--steps")) opt.config.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
+  if (cli.Has("--env-steps")) opt.config.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--env-steps")));
   ApplyTransportFlags(cli, opt.config.mutable_transport());
   const SecurityConfig security = SecurityFromFlags(cli, "learner");
   opt.run_dir = cli.Get("--runs-dir") + "/" + opt.config.run_id();

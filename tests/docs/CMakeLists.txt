@@ -3,3 +3,8 @@
 add_test(NAME Docs.DesignListsTheDependenciesSetupInstallsAndCMakeFinds
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/dependencies_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Docs.DesignListsTheDependenciesSetupInstallsAndCMakeFinds PROPERTIES LABELS docs TIMEOUT 60)
+# Every command of the README and docs/ that starts one of our binaries, run with --help added:
+# the flags and commands it names exist (a few seconds).
+add_test(NAME Docs.EveryCommandNamesFlagsItsBinaryHas
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/commands_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:qs-train>)
+set_tests_properties(Docs.EveryCommandNamesFlagsItsBinaryHas PROPERTIES LABELS docs TIMEOUT 120)

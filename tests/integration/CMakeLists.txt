@@ -102,3 +102,8 @@ add_test(NAME Validation.EvalEveryReportsEachResultAndKeepsTheBestPolicy
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/eval_every_test.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:qs-train>)
 set_tests_properties(Validation.EvalEveryReportsEachResultAndKeepsTheBestPolicy PROPERTIES LABELS integration TIMEOUT 240)
+
+# Every binary's and subcommand's --help: exit 0, and the shared vocabulary of the flag table.
+add_test(NAME Help.EveryBinaryAnswersHelpWithTheSharedFlags
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/help_test.sh $<TARGET_FILE_DIR:qs-train>)
+set_tests_properties(Help.EveryBinaryAnswersHelpWithTheSharedFlags PROPERTIES LABELS integration TIMEOUT 120)

@@ -83,7 +83,7 @@ TEST_F(BadCommandLineTest, QsLearner) {
   for (const Case& c : RunConfigCases(QS_LEARNER_BIN, {"--runs-dir", runs})) Check(c);
   Check({{QS_LEARNER_BIN, "--runs-dir", runs, "--config", (dir_ / "out_of_range.pbtxt").string()}, "ppo.seq_len"});
   Check({{QS_LEARNER_BIN, "--runs-dir", runs, "--checkpoint-every", "0"}, "--checkpoint-every"});
-  Check({{QS_LEARNER_BIN, "--runs-dir", runs, "--steps", "many"}, "--steps"});
+  Check({{QS_LEARNER_BIN, "--runs-dir", runs, "--env-steps", "many"}, "--env-steps"});
   Check({{QS_LEARNER_BIN, "--runs-dir", runs, "--run", "a b"}, "run_id"});
   Check({{QS_LEARNER_BIN, "--runs-dir", runs, "--domain", "999"}, "domain"});
   Check({{QS_LEARNER_BIN, "--runs-dir", runs, "--set", "network.image_size=1024", "--set",
@@ -109,7 +109,7 @@ TEST_F(BadCommandLineTest, QsTrain) {
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--actors", "0"}, "--actors"});
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--envs", "x"}, "--envs"});
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--envs", "0"}, "--envs"});
-  Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--actor-nice", "20"}, "--actor-nice"});
+  Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--nice", "20"}, "--nice"});
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--set", "network.lstm_hidden=0"}, "network.lstm_hidden"});
   Check({{QS_TRAIN_BIN, "--runs-dir", runs, "--in-process", "--threads", "0"}, "--threads"});
 }
@@ -133,7 +133,7 @@ TEST_F(BadCommandLineTest, QsEval) {
 
 TEST_F(BadCommandLineTest, QsRender) {
   for (const Case& c : RunConfigCases(QS_RENDER_BIN, {"--out", (dir_ / "render").string()})) Check(c);
-  Check({{QS_RENDER_BIN, "--steps", "-1", "--out", (dir_ / "render").string()}, "--steps"});
+  Check({{QS_RENDER_BIN, "--episode-steps", "-1", "--out", (dir_ / "render").string()}, "--episode-steps"});
   Check({{QS_RENDER_BIN, "--seed", "x", "--out", (dir_ / "render").string()}, "--seed"});
 }
 

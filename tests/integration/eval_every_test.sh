@@ -24,18 +24,18 @@ train() { "$bin/qs-train" --config "$work/tiny.pbtxt" --runs-dir "$work/runs" --
 
 # Refused in one line, nothing started: not a multiple of the checkpoints, too many episodes,
 # validation worlds on the evaluation worlds.
-if train --steps 256 --checkpoint-every 2 --eval-every 3 > "$work/bad.log" 2>&1; then fail "--eval-every 3 with checkpoints every 2 was accepted"; fi
+if train --env-steps 256 --checkpoint-every 2 --eval-every 3 > "$work/bad.log" 2>&1; then fail "--eval-every 3 with checkpoints every 2 was accepted"; fi
 grep -q -- "--eval-every 3: must be a multiple of --checkpoint-every 2" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear error"; }
-if train --steps 256 --eval-every 10 --eval-episodes 201 > "$work/bad.log" 2>&1; then fail "201 episodes of 200 validation worlds accepted"; fi
+if train --env-steps 256 --eval-every 10 --eval-episodes 201 > "$work/bad.log" 2>&1; then fail "201 episodes of 200 validation worlds accepted"; fi
 grep -q -- "--eval-episodes" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear error"; }
-if train --steps 256 --set seeds.validation_base=101 > "$work/bad.log" 2>&1; then fail "validation on the evaluation worlds accepted"; fi
+if train --env-steps 256 --set seeds.validation_base=101 > "$work/bad.log" 2>&1; then fail "validation on the evaluation worlds accepted"; fi
 grep -q "seeds.validation_base = 101: must not overlap the evaluation worlds 1..200" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear error"; }
 [ ! -e "$work/runs/tiny/checkpoints" ] || fail "a refused run left a run folder"
 
 # A long run, evaluated every 2nd update on 3 validation worlds, stopped (Ctrl-C's SIGTERM) once
 # the learner has reported a result in its metrics: the tiny network trains faster than qs-eval
 # starts, so the test waits for that, not for a number of updates.
-"$bin/qs-train" --config "$work/tiny.pbtxt" --runs-dir "$work/runs" --actors 1 --steps 1000000 --checkpoint-every 2 \
+"$bin/qs-train" --config "$work/tiny.pbtxt" --runs-dir "$work/runs" --actors 1 --env-steps 1000000 --checkpoint-every 2 \
   --eval-every 2 --eval-episodes 3 --seed 7 --run long > "$work/long.log" 2>&1 &
 pid=$!
 run="$work/runs/long"
@@ -60,7 +60,7 @@ grep -q "  best         $run/best" "$work/long.log" || { cat "$work/long.log"; f
   { cat "$work/eval.log"; fail "qs-eval could not read best/"; }
 
 # A run that finishes: the last checkpoint's evaluation is waited for before qs-train exits.
-train --steps 256 --checkpoint-every 2 --eval-every 2 --eval-episodes 3 --seed 7 > "$work/train.log" 2>&1 ||
+train --env-steps 256 --checkpoint-every 2 --eval-every 2 --eval-episodes 3 --seed 7 > "$work/train.log" 2>&1 ||
   { cat "$work/train.log"; fail "the training failed"; }
 run="$work/runs/tiny"
 [ -s "$run/validation/v$(printf %012d 4).pb" ] || { cat "$work/train.log"; fail "the last checkpoint (v4) was not evaluated"; }

@@ -104,7 +104,7 @@ TEST(LearnerCrashTest, KilledMidUpdateItResumesFromAnIntactCheckpointAndNoChunkI
   // --resume: one more update (the k-th again, from checkpoint k-1), with chunks from the actor
   // that has been waiting since its learner vanished.
   std::vector<std::string> resume = args;
-  for (const char* a : {"--resume", "--steps"}) resume.push_back(a);
+  for (const char* a : {"--resume", "--env-steps"}) resume.push_back(a);
   resume.push_back(std::to_string(64 * k));
   const pid_t learner2 = children.Add(testing::Spawn(resume, (dir / "learner2.log").string()));
   const int status2 = testing::WaitExit(learner2, 90s);

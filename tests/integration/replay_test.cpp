@@ -162,7 +162,7 @@ TEST(ReplayTest, ARecordedRunCountsExactlyAndReplaysIntoANewLearnerAndRenders) {
 
   // 3. A new learner, new run id, trains one update from the stored chunks.
   const pid_t learner2 = children.Add(testing::Spawn({QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
-                                         runs.string(), "--run", run2, "--from-replay", "--steps", "64"},
+                                         runs.string(), "--run", run2, "--from-replay", "--env-steps", "64"},
                                         (dir / "learner2.log").string()));
   const pid_t publish = children.Add(testing::Spawn({QS_REPLAY_BIN, "publish", (runs / run / "rollouts").string(), "--run", run2,
                                         "--domain=" + D, "--wait", "60"},

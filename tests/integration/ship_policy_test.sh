@@ -19,7 +19,7 @@ network { conv1_channels: 4 conv2_channels: 4 conv3_channels: 4 encoder_features
 ppo { n_envs: 2 n_steps: 32 seq_len: 16 minibatch_size: 32 }
 storage { record_rollouts: false }
 CFG
-"$bin/qs-train" --config "$work/tiny.pbtxt" --in-process --steps 64 --runs-dir "$work/runs" > "$work/train.log" 2>&1 ||
+"$bin/qs-train" --config "$work/tiny.pbtxt" --in-process --env-steps 64 --runs-dir "$work/runs" > "$work/train.log" 2>&1 ||
   { cat "$work/train.log"; fail "the tiny training failed"; }
 m="$work/models/tiny"
 mkdir -p "$m"

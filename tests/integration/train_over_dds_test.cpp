@@ -163,7 +163,7 @@ TEST(TrainOverDdsTest, QsTrainRestartsAKilledActorAndMonitorSeesMetrics) {
   std::string cfg = TinyConfig(run, domain);
   { std::ofstream(dir / "tiny.pbtxt") << cfg; }
   const pid_t train = testing::Spawn({QS_TRAIN_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
-                                      (dir / "runs").string(), "--actors", "2", "--envs", "1", "--steps", "1280"},
+                                      (dir / "runs").string(), "--actors", "2", "--envs", "1", "--env-steps", "1280"},
                                      (dir / "train.log").string());
   // The monitor sees metrics once the first update is done.
   const pid_t monitor = testing::Spawn({QS_MONITOR_BIN, "--run", run, "--domain", std::to_string(domain), "--once",
@@ -277,7 +277,7 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
 
   std::vector<std::string> resume_args = learner_args;
   resume_args.push_back("--resume");
-  resume_args.push_back("--steps");
+  resume_args.push_back("--env-steps");
   resume_args.push_back(std::to_string(64 * (v + 1)));  // exactly one more update
   std::vector<Received<PolicyWeights>> drained;
   weights.TakeAvailable(&drained, 64);

@@ -13,6 +13,13 @@
 #include "tests/reference/reference_config.h"
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0) {
+      std::printf("usage: %s OUT.bin [sb3 | no-depth]\nWrites the reduced-width network's initial parameters for "
+                  "tests/reference/torch_reference.py.\n", argv[0]);
+      return 0;
+    }
+  }
   const char* variant = argc == 3 ? argv[2] : "";
   if (argc < 2 || argc > 3 || (argc == 3 && std::strcmp(variant, "sb3") != 0 && std::strcmp(variant, "no-depth") != 0)) {
     std::fprintf(stderr, "usage: %s OUT.bin [sb3 | no-depth]\n", argv[0]);

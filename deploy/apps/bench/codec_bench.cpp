@@ -1,6 +1,6 @@
 // qs-bench codec: compressed observations (common/rollout/obs_codec.h) on the chunks of a real run.
 //
-//   qs-bench codec [--config F] [--set k=v]... [--weights FILE] [--envs K] [--batches N]
+//   qs-bench codec [--config F] [--set k=v]... [--policy FILE] [--envs K] [--batches N]
 //                  [--level L] [--reps R] [--no-update]
 //
 // One actor's work on one thread, as qs-actor does it: a RolloutCollector over K envs of the
@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "common/cli.h"
+#include "common/logging.h"
 #include "common/config/run_config.h"
 #include "common/config/text_config.h"
 #include "common/nn/policy_net.h"
@@ -45,17 +46,19 @@ int RunCodecBench(const std::vector<std::string>& args) {
   for (auto& a : argv_s) argv.push_back(a.data());
   CommandLine cli("qs-bench codec", "Raw against zstd chunks of a real run: bytes per env step, encode and decode cost.");
   cli.AddRunConfigFlags();
-  cli.AddFlag("--weights", "FILE", "policy weights that act (PolicyWeights; default: the initialised network)");
+  cli.AddFlag("--policy", "FILE", "policy weights that act (PolicyWeights; unless given: the initialised network)");
   cli.AddFlag("--envs", "K", "envs of the one actor", "8");
   cli.AddFlag("--batches", "N", "batches of seq_len steps collected", "4");
   cli.AddFlag("--level", "L", "zstd level (default: the config's transport.zstd_level)");
   cli.AddFlag("--reps", "R", "passes over the chunks for the encode and decode timings", "3");
   cli.AddSwitch("--no-update", "skip the learner's update (the decode share is then not reported)");
+  cli.AddLogLevelFlag();
   cli.Parse(static_cast<int>(argv.size()), argv.data());
   if (cli.help()) {
     std::printf("%s", cli.Usage().c_str());
     return 0;
   }
+  SetupLogging("qs-bench", cli.Get("--log-level"));
   const int envs = cli.GetInt("--envs"), batches = cli.GetInt("--batches"), reps = cli.GetInt("--reps");
   RequireRange("--envs", envs, 1, 256);
   RequireRange("--batches", batches, 1, 1000);
@@ -69,7 +72,7 @@ int RunCodecBench(const std::vector<std::string>& args) {
   const ObsEncoding zstd = ObsEncodingOf(cfg.transport());
 
   omp_set_num_threads(1);  // one actor's core
-  const CollectedRollouts run = CollectRollouts(cfg, cli.Has("--weights") ? cli.Get("--weights") : "", envs, batches);
+  const CollectedRollouts run = CollectRollouts(cfg, cli.Has("--policy") ? cli.Get("--policy") : "", envs, batches);
   const std::vector<RolloutBatch>& collected = run.batches;
   const std::vector<double>& collect_us = run.collect_us_per_step;
   const double steps = static_cast<double>(batches) * envs * L;
@@ -102,7 +105,7 @@ int RunCodecBench(const std::vector<std::string>& args) {
   const std::string extra = "\"scenario\": \"" + cfg.scenario().preset() + "\", \"level\": " +
                             std::to_string(zstd.level) + ", \"envs\": " + std::to_string(envs) + ", \"steps\": " +
                             std::to_string(static_cast<int64_t>(steps)) + ", \"weights\": \"" +
-                            (cli.Has("--weights") ? cli.Get("--weights") : std::string("initial")) + "\"";
+                            (cli.Has("--policy") ? cli.Get("--policy") : std::string("initial")) + "\"";
   const double actor_us = Median(collect_us), enc = Median(encode_us), dec = Median(decode_us);
   Print({"codec", "chunk_bytes_per_step_raw", "bytes", raw_bytes / steps, "", 0, 0, extra});
   Print({"codec", "chunk_bytes_per_step_zstd", "bytes", zstd_bytes / steps, "chunk_bytes_per_step_raw",

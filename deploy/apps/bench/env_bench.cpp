@@ -1,6 +1,6 @@
 // qs-bench env: bare depth rendering against full SearchEnv steps, one core, same run.
 //
-//   qs-bench env [--scenario NAME] [--reps N] [--steps N] [--envs N]
+//   qs-bench env [--scenario NAME] [--reps N] [--env-steps N] [--envs N]
 //
 // render_frames_per_s: DepthCamera::Render alone at the poses the steps just visited (the same
 //                      worlds, one scene each), one thread.
@@ -50,15 +50,15 @@ int RunEnvBench(const std::vector<std::string>& args) {
     };
     if (args[i] == "--scenario") scenario = value("--scenario");
     else if (args[i] == "--reps") reps = std::stoi(value("--reps"));
-    else if (args[i] == "--steps") steps = std::stoi(value("--steps"));
+    else if (args[i] == "--env-steps") steps = std::stoi(value("--env-steps"));
     else if (args[i] == "--envs") num_envs = std::stoi(value("--envs"));
     else if (args[i] == "--help") {
-      std::printf("qs-bench env [--scenario NAME] [--reps N] [--steps N] [--envs N]\n");
+      std::printf("qs-bench env [--scenario NAME] [--reps N] [--env-steps N] [--envs N]\n");
       return 0;
     } else throw ConfigError("unknown flag " + args[i]);
   }
   RequireRange("--reps", reps, 1, 1000);
-  RequireRange("--steps", steps, 16, 10000000);
+  RequireRange("--env-steps", steps, 16, 10000000);
   RequireRange("--envs", num_envs, 1, 4096);
   const ScenarioConfig sc = ScenarioPreset(scenario);
   const EnvConfig ec;

@@ -1,8 +1,8 @@
 // qs-bench onnx: one env step of an exported policy at batch 1, OpenCV's dnn against our
 // PolicyNet::Act, on the same observations.
 //
-//   qs-bench onnx [--policy models/NAME | --weights FILE --config F] [--precision fixed16|fp32]
-//                 [--steps N] [--reps R] [--threads T]
+//   qs-bench onnx [--policy models/NAME | --policy FILE --config F] [--weight-format fixed16|fp32]
+//                 [--episode-steps N] [--reps R] [--threads T]
 //
 // The policy (default models/multi-room) is exported as qs-export does (to a temporary file),
 // and a reference run of N steps in SearchEnv gives the observations. A repetition steps the N
@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "common/cli.h"
+#include "common/logging.h"
 #include "common/config/run_config.h"
 #include "common/config/text_config.h"
 #include "common/nn/weights_io.h"
@@ -40,27 +41,29 @@ int RunOnnxBench(const std::vector<std::string>& args) {
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
   CommandLine cli("qs-bench onnx", "Batch-1 latency of an exported policy: OpenCV dnn against PolicyNet::Act.");
-  cli.AddFlag("--policy", "DIR", "a model folder (weights.pb + config.pbtxt)", "models/multi-room");
-  cli.AddFlag("--weights", "FILE", "policy weights instead of --policy (with --config for its network)");
-  cli.AddFlag("--precision", "P", "fixed16 | fp32 Gemm weights in the exported model", "fixed16");
-  cli.AddFlag("--steps", "N", "observations of the reference run stepped per repetition", "128");
+  cli.AddFlag("--policy", "P", "a model folder (weights.pb + config.pbtxt), or a weights file with --config for its network", "models/multi-room");
+  cli.AddFlag("--weight-format", "F", "fixed16 | fp32 Gemm weights in the exported model", "fixed16");
+  cli.AddFlag("--episode-steps", "N", "observations of the reference run stepped per repetition", "128");
   cli.AddFlag("--reps", "R", "repetitions of each runtime", "5");
   cli.AddFlag("--threads", "T", "threads of each runtime", "1");
   cli.AddRunConfigFlags();
+  cli.AddLogLevelFlag();
   cli.Parse(static_cast<int>(argv.size()), argv.data());
   if (cli.help()) {
     std::printf("%s", cli.Usage().c_str());
     return 0;
   }
-  const int steps = cli.GetInt("--steps"), reps = cli.GetInt("--reps"), threads = cli.GetInt("--threads");
-  RequireRange("--steps", steps, 1, 100000);
+  SetupLogging("qs-bench", cli.Get("--log-level"));
+  const int steps = cli.GetInt("--episode-steps"), reps = cli.GetInt("--reps"), threads = cli.GetInt("--threads");
+  RequireRange("--episode-steps", steps, 1, 100000);
   RequireRange("--reps", reps, 1, 100);
   RequireRange("--threads", threads, 1, 256);
-  const exporter::Precision precision = exporter::ParsePrecision("--precision", cli.Get("--precision"));
+  const exporter::Precision precision = exporter::ParsePrecision("--weight-format", cli.Get("--weight-format"));
   const std::string precision_name = exporter::PrecisionName(precision);
 
-  std::string weights = cli.Has("--weights") ? cli.Get("--weights") : cli.Get("--policy") + "/weights.pb";
-  RunConfig cfg = cli.Has("--weights") ? cli.LoadRunConfig() : cli.LoadRunConfigOr(cli.Get("--policy") + "/config.pbtxt");
+  const bool folder = std::filesystem::is_directory(cli.Get("--policy"));
+  std::string weights = folder ? cli.Get("--policy") + "/weights.pb" : cli.Get("--policy");
+  RunConfig cfg = folder ? cli.LoadRunConfigOr(cli.Get("--policy") + "/config.pbtxt") : cli.LoadRunConfig();
   ValidateRunConfig(cfg);
   nn::PolicyNet net(nn::FromProto(cfg.network()));
   nn::LoadWeightsProto(nn::LoadWeightsFile(weights), &net);

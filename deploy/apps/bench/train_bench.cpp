@@ -15,11 +15,11 @@
 //                              synchronous PPO does: 1 / (update s / batch + 1 / (cores x actor
 //                              rate)). qs-train overlaps them (chunks one policy version old are
 //                              accepted), so it should beat this.
-// End to end: `qs-train --actors N --envs K --steps (U + 1) x batch` as a child process (the
+// End to end: `qs-train --actors N --envs K --env-steps (U + 1) x batch` as a child process (the
 // binaries beside this one), on a run folder in /tmp that is removed afterwards; the figure is
 // the median of the learner's per-update env_steps_per_s over updates 2 .. U + 1 (update 1
 // includes start-up), printed with the alternating rate as its baseline.
-//   --actor-nice N is passed to qs-train (its default 10 otherwise), to compare schedules.
+//   --nice N is passed to qs-train (its default 10 otherwise), to compare schedules.
 //   --secure also runs qs-train --secure (a keystore per run, every process its own identity,
 //   chunks and weights encrypted) --e2e-reps times, alternating with as many plain runs, and
 //   prints end_to_end_env_steps_per_s_secured with the median of the per-pair ratios to plain.
@@ -54,6 +54,7 @@
 #include "common/cli.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
+#include "common/logging.h"
 #include "common/host.h"
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
@@ -91,18 +92,20 @@ int RunTrainBench(const std::vector<std::string>& args) {
   cli.AddFlag("--envs", "K", "envs per actor", "8");
   cli.AddFlag("--updates", "U", "timed updates (one more is run first and not counted)", "4");
   cli.AddFlag("--reps", "R", "repetitions of each component measurement", "3");
-  cli.AddFlag("--actor-nice", "N", "passed to qs-train (default: qs-train's own)");
+  cli.AddFlag("--nice", "N", "the actors' niceness, passed to qs-train (unless given: qs-train's own)");
   cli.AddSwitch("--no-end-to-end", "only the component rates");
   cli.AddSwitch("--secure", "also end to end with qs-train --secure (DDS Security), alternating with the plain run");
   cli.AddSwitch("--bf16", "also end to end with network.precision=bf16, alternating with the plain run");
   cli.AddFlag("--e2e-reps", "N", "with --secure, --bf16 or --link-rate: end-to-end runs of each kind", "3");
   cli.AddFlag("--link-rate", "RATE",
               "also end to end across namespace hosts, each actor host's link shaped to RATE (e.g. 1gbit; root)");
+  cli.AddLogLevelFlag();
   cli.Parse(static_cast<int>(argv.size()), argv.data());
   if (cli.help()) {
     std::printf("%s", cli.Usage().c_str());
     return 0;
   }
+  SetupLogging("qs-bench", cli.Get("--log-level"));
   const int actors = cli.GetInt("--actors"), envs = cli.GetInt("--envs"), updates = cli.GetInt("--updates"),
             reps = cli.GetInt("--reps");
   RequireRange("--actors", actors, 1, 64);
@@ -114,7 +117,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
   const PpoConfig& ppo = cfg.ppo();
   const int64_t batch_steps = static_cast<int64_t>(ppo.n_envs()) * ppo.n_steps();
   const int cores = omp_get_num_procs(), threads = omp_get_max_threads();
-  const std::string nice = cli.Has("--actor-nice") ? cli.Get("--actor-nice") : "qs-train's default";
+  const std::string nice = cli.Has("--nice") ? cli.Get("--nice") : "qs-train's default";
   const std::string extra = "\"actors\": " + std::to_string(actors) + ", \"envs_per_actor\": " + std::to_string(envs) +
                             ", \"cores\": " + std::to_string(cores) + ", \"epochs\": " + std::to_string(ppo.n_epochs()) +
                             ", \"batch_steps\": " + std::to_string(batch_steps) +
@@ -233,7 +236,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
           lan->Command(id, env,
                        {bin_dir + "/qs-actor", "--run", "bench-train", "--actor-id", std::to_string(id), "--envs",
                         std::to_string(envs), "--profile", "multihost", "--peers", lan->peers_of(id), "--nice",
-                        cli.Has("--actor-nice") ? cli.Get("--actor-nice") : "10"}),
+                        cli.Has("--nice") ? cli.Get("--nice") : "10"}),
           dir + "/actor-" + std::to_string(id) + ".log"));
     }
     int status = 0;
@@ -250,10 +253,10 @@ int RunTrainBench(const std::vector<std::string>& args) {
     const bool secure = kind == Kind::kSecure;
     std::vector<std::string> child{bin_dir + "/qs-train", "--runs-dir", dir, "--run", "bench-train",
                                    "--actors", std::to_string(actors), "--envs", std::to_string(envs),
-                                   "--steps", std::to_string((updates + 1) * batch_steps), "--checkpoint-every", "1000"};
+                                   "--env-steps", std::to_string((updates + 1) * batch_steps), "--checkpoint-every", "1000"};
     if (cli.Has("--config")) child.insert(child.end(), {"--config", cli.Get("--config")});
     for (const auto& s : cli.GetAll("--set")) child.insert(child.end(), {"--set", s});
-    if (cli.Has("--actor-nice")) child.insert(child.end(), {"--actor-nice", cli.Get("--actor-nice")});
+    if (cli.Has("--nice")) child.insert(child.end(), {"--nice", cli.Get("--nice")});
     if (secure) child.push_back("--secure");  // its keystore in the run folder, made by qs-keys
     if (kind == Kind::kBf16) child.insert(child.end(), {"--set", "network.precision=bf16"});
     // A domain of its own, so that other runs on this host are not disturbed (and do not disturb).

@@ -1,7 +1,7 @@
 // qs-export: a trained policy as an ONNX model of one env step, for runtimes other than ours
 // (docs/deployment.md).
 //
-//   qs-export --policy models/multi-room --onnx multi-room.onnx [--precision fixed16|fp32]
+//   qs-export --policy models/multi-room --onnx multi-room.onnx [--weight-format fixed16|fp32]
 //   qs-export --policy runs/mr/checkpoints/weights.pb --config runs/mr/config.pbtxt --onnx mr.onnx
 //             [--episode DIR [--episode-seed S] [--episode-steps N]]
 //
@@ -25,6 +25,7 @@
 #include "common/config/run_config.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
+#include "common/logging.h"
 #include "common/io/posix_file.h"
 #include "common/nn/weights_io.h"
 #include "deploy/apps/export/policy_onnx.h"
@@ -99,12 +100,13 @@ int Main(int argc, char** argv) {
                   "outputs: logits, value, h_out, c_out), checked by the ONNX checker and shape inference.");
   cli.AddFlag("--policy", "P", "a policy weights file (PolicyWeights) or a model folder (models/NAME: weights.pb + config.pbtxt)");
   cli.AddFlag("--onnx", "FILE", "the ONNX file to write");
-  cli.AddFlag("--precision", "P", "fixed16 | fp32: how the Gemm weights are stored (half the size, or exact); computation is fp32 either way", "fixed16");
+  cli.AddFlag("--weight-format", "P", "fixed16 | fp32: how the Gemm weights are stored (half the size, or exact); computation is fp32 either way", "fixed16");
   cli.AddFlag("--episode", "DIR", "also write a reference run of the exported policy in SearchEnv to DIR (for the onboard example)");
   cli.AddFlag("--episode-seed", "S", "first world seed of the reference run (default: seeds.eval_base)");
   cli.AddFlag("--episode-steps", "N", "steps of the reference run, over consecutive episodes", "512");
   cli.AddSwitch("--fp16", "weights: store the parameters in fp16 (models/ ships that form)");
   cli.AddRunConfigFlags();
+  cli.AddLogLevelFlag();
   cli.Parse(argc, argv);
   if (cli.help()) {
     std::cout << cli.Usage();
@@ -112,6 +114,7 @@ int Main(int argc, char** argv) {
                  "  info WEIGHTS               what a weights file holds: version, parameters and their precision, layout\n";
     return 0;
   }
+  SetupLogging("qs-export", cli.Get("--log-level"));
   if (!cli.positional().empty()) {
     const std::vector<std::string>& pos = cli.positional();
     if (pos[0] == "info") return DescribeWeights({pos.begin() + 1, pos.end()});
@@ -122,7 +125,7 @@ int Main(int argc, char** argv) {
   if (!cli.Has("--policy")) throw ConfigError("--policy: required (a weights file or a model folder; see --help)");
   if (!cli.Has("--onnx")) throw ConfigError("--onnx: required (the file to write)");
   const std::string onnx_path = cli.Get("--onnx");
-  const exporter::Precision precision = exporter::ParsePrecision("--precision", cli.Get("--precision"));
+  const exporter::Precision precision = exporter::ParsePrecision("--weight-format", cli.Get("--weight-format"));
   CheckWritable("--onnx", onnx_path);
   const int steps = cli.GetInt("--episode-steps");
   RequireRange("--episode-steps", steps, 1, 100000);

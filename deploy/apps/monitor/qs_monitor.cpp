@@ -62,7 +62,7 @@ int Main(int argc, char** argv) {
   cli.AddSwitch("--json", "one JSON object per message instead of the live view");
   cli.AddSwitch("--once", "wait for one metrics message, print it as JSON and exit");
   cli.AddFlag("--timeout", "S", "with --once: give up after S seconds (exit 1)", "60");
-  cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "warn");
+  cli.AddLogLevelFlag("warn");
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
   if (cli.help()) {

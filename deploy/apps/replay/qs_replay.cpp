@@ -47,14 +47,16 @@ std::string Require(const CommandLine& cli, const std::string& flag, const std::
 int Stats(int argc, char** argv) {
   CommandLine cli("qs-replay stats", "Counts what rollout files hold: chunks, steps, episodes, versions, damage.");
   cli.AddSwitch("--json", "one JSON object instead of text");
-  cli.AddSwitch("--episodes", "also list every episode (the A/E/N ids render takes)");
+  cli.AddSwitch("--list-episodes", "also list every episode (the A/E/N ids render takes)");
+  cli.AddLogLevelFlag();
   cli.Parse(argc, argv);
   if (cli.help()) {
     std::cout << cli.Usage() << "positional: PATH... rollout files or folders of them\n";
     return 0;
   }
+  SetupLogging("qs-replay", cli.Get("--log-level"));
   const RolloutStats st = ComputeRolloutStats(Paths(cli, "stats"));
-  const bool episodes = cli.GetSwitch("--episodes");
+  const bool episodes = cli.GetSwitch("--list-episodes");
   std::cout << (cli.GetSwitch("--json") ? RolloutStatsJson(st, episodes) : RolloutStatsText(st, episodes));
   return 0;
 }
@@ -74,7 +76,7 @@ int Publish(int argc, char** argv) {
   cli.AddFlag("--run", "NAME", "run to publish into (DDS partition; each chunk's run_id is set to it)");
   cli.AddFlag("--rate", "X", "chunks per second (0: as fast as the reader takes them)", "0");
   cli.AddFlag("--wait", "S", "seconds to wait for a reader", "60");
-  cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
+  cli.AddLogLevelFlag();
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
   if (cli.help()) {
@@ -113,7 +115,7 @@ int Record(int argc, char** argv) {
   cli.AddFlag("--out", "DIR", "folder for the files (default: RUNS_DIR/NAME/recorded)");
   cli.AddFlag("--rotate-mb", "N", "finish a file at N MiB (default: the run's storage.rotate_mb)");
   cli.AddFlag("--wait", "S", "give up if the run's config has not arrived after S seconds (0: wait)", "0");
-  cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
+  cli.AddLogLevelFlag();
   AddTransportFlags(&cli);
   cli.Parse(argc, argv);
   if (cli.help()) {
@@ -154,11 +156,13 @@ int Render(int argc, char** argv) {
   cli.AddFlag("--episode", "A/E/N", "actor id / env id / episode id (qs-replay stats --episodes lists them)");
   cli.AddFlag("--out", "FILE.mp4", "the video to write");
   cli.AddFlag("--fps", "F", "frames per second", "10");
+  cli.AddLogLevelFlag();
   cli.Parse(argc, argv);
   if (cli.help()) {
     std::cout << cli.Usage() << "positional: PATH... rollout files or folders of them\n";
     return 0;
   }
+  SetupLogging("qs-replay", cli.Get("--log-level"));
   RenderOptions opt;
   opt.episode = ParseEpisodeRef(Require(cli, "--episode", "which episode, as A/E/N"));
   opt.out = Require(cli, "--out", "the .mp4 to write");

@@ -141,9 +141,9 @@ void PrintSummary(const RunConfig& cfg, const std::string& run_dir, const std::s
                  folder.best().c_str(), static_cast<unsigned long>(best->policy_version()),
                  static_cast<long>(best->env_steps()), best->success_256(), best->success_512(), best->mode().c_str());
   std::fprintf(stderr, "  TensorBoard  tensorboard --logdir %s\n", folder.tensorboard().c_str());
-  std::fprintf(stderr, "  evaluate     %s/qs-eval --policy %s --config %s --episodes 200 --sample\n", bin_dir.c_str(),
+  std::fprintf(stderr, "  evaluate     %s/qs-eval --policy %s --config %s --episodes 200\n", bin_dir.c_str(),
                folder.weights().c_str(), folder.config().c_str());
-  std::fprintf(stderr, "  continue     %s/qs-train --run %s --resume --steps N\n", bin_dir.c_str(), cfg.run_id().c_str());
+  std::fprintf(stderr, "  continue     %s/qs-train --run %s --resume --env-steps N\n", bin_dir.c_str(), cfg.run_id().c_str());
 }
 
 // Creates <run_dir>/logs and writes the config the learner reads to <run_dir>/launch.pbtxt.
@@ -206,7 +206,7 @@ void MakeRunKeystore(const std::string& bin_dir, const std::string& dir, const s
 int RunLauncher(const LaunchOptions& o) {
   RequireRange("--actors", o.actors, 1, 256);
   RequireRange("--envs", o.envs_per_actor, 1, 1024);
-  RequireRange("--actor-nice", o.actor_nice, 0, 19);
+  RequireRange("--nice", o.actor_nice, 0, 19);
   for (const char* b : {"/qs-learner", "/qs-actor"}) {
     if (access((o.bin_dir + b).c_str(), X_OK) != 0) {
       throw IoError("cannot find " + o.bin_dir + b + " (build it: cmake --build --preset release)");

@@ -1,6 +1,6 @@
 // qs-train: trains a policy on this machine.
 //
-//   qs-train [--config F] [--set k=v]... [--steps N] [--actors N] [--envs K]
+//   qs-train [--config F] [--set k=v]... [--env-steps N] [--actors N] [--envs K]
 //       one qs-learner and N qs-actor child processes over loopback DDS, supervised
 //       (deploy/apps/train/launcher.h): the README's run command.
 //   qs-train --in-process ...
@@ -43,13 +43,13 @@ int Main(int argc, char** argv) {
   const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
   CommandLine cli("qs-train", "Trains the thesis's recurrent PPO policy: a learner and N actors on loopback DDS.");
   cli.AddRunConfigFlags();
-  cli.AddFlag("--steps", "N", "env steps to train for (overrides ppo.total_steps; default a short first run)",
+  cli.AddFlag("--env-steps", "N", "env steps to train for, overriding ppo.total_steps (a first run of 4 updates unless given)",
               std::to_string(kDefaultSteps));
   cli.AddFlag("--run", "NAME", "run id (overrides run_id); results go to <runs-dir>/NAME/");
   cli.AddFlag("--runs-dir", "DIR", "where run folders live", "runs");
-  cli.AddFlag("--actors", "N", "actor processes (default: one per spare core)", std::to_string(std::max(1L, cores - 1)));
+  cli.AddFlag("--actors", "N", "actor processes (unless given: one per spare core)");
   cli.AddFlag("--envs", "K", "envs per actor (default: ppo.n_envs spread over the actors)");
-  cli.AddFlag("--actor-nice", "N", "niceness of the actors (0..19): the learner's update comes first on shared cores", "10");
+  cli.AddFlag("--nice", "N", "niceness of the actors it starts (0..19); the learner stays at 0, so that its update comes first on shared cores", "10");
   cli.AddFlag("--seed", "S", "the run's seeds: network.init_seed and ppo.seed S, seeds.train_base S x 1000000");
   cli.AddFlag("--checkpoint-every", "N", "save the weights every N updates", "10");
   cli.AddFlag("--keep-checkpoints", "N", "checkpoints kept, the newest (more: to evaluate them after the run)", "5");
@@ -60,8 +60,8 @@ int Main(int argc, char** argv) {
   cli.AddSwitch("--resume", "continue run --run from its newest checkpoint, with its saved config unless --config is given");
   cli.AddFlag("--warm-start", "DIR", "start the run from a model folder (models/NAME: weights, progress, config unless --config)");
   cli.AddSwitch("--in-process", "envs, network and PPO in one process, no DDS");
-  cli.AddFlag("--threads", "N", "with --in-process: env-stepping threads", std::to_string(cores));
-  cli.AddFlag("--log-level", "LEVEL", "trace|debug|info|warn|error|off", "info");
+  cli.AddFlag("--threads", "N", "with --in-process: env-stepping threads (unless given: one per core)");
+  cli.AddLogLevelFlag();
   cli.AddSwitch("--secure",
                 "DDS Security: make the run's keystore (<runs-dir>/NAME/keystore, or --keystore) with qs-keys and "
                 "start every child with its own identity");
@@ -98,17 +98,20 @@ int Main(int argc, char** argv) {
     cfg.mutable_ppo()->set_seed(seed);
     cfg.mutable_seeds()->set_train_base(seed * 1000000);
   }
-  // A resumed or warm-started run keeps its budget unless --steps says otherwise.
-  if ((!resume && warm_start.empty()) || cli.Given("--steps")) cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--steps")));
+  // A resumed or warm-started run keeps its budget unless --env-steps says otherwise.
+  if ((!resume && warm_start.empty()) || cli.Given("--env-steps")) cfg.mutable_ppo()->set_total_steps(static_cast<int64_t>(cli.GetU64("--env-steps")));
   ApplyTransportFlags(cli, cfg.mutable_transport());
   // Refused here, in one line, rather than by the children it would start (whose errors reach
   // the user only through qs-train's own report and their log files).
   ValidateRunConfig(cfg);
-  RequireRange("--actors", cli.GetInt("--actors"), 1, 256);  // also: n_envs / actors below
+  // Machine-dependent defaults, computed here rather than printed by --help.
+  const int actors = cli.Has("--actors") ? cli.GetInt("--actors") : static_cast<int>(std::max(1L, cores - 1));
+  const int threads = cli.Has("--threads") ? cli.GetInt("--threads") : static_cast<int>(cores);
+  RequireRange("--actors", actors, 1, 256);  // also: n_envs / actors below
   if (cli.Has("--envs")) RequireRange("--envs", cli.GetInt("--envs"), 1, 1024);
   RequireRange("--checkpoint-every", cli.GetInt("--checkpoint-every"), 1, 1000000);
   RequireRange("--keep-checkpoints", cli.GetInt("--keep-checkpoints"), 1, 1000);
-  RequireRange("--threads", cli.GetInt("--threads"), 1, 256);
+  RequireRange("--threads", threads, 1, 256);
 
   if (resume && !cli.Given("--run")) throw ConfigError("--resume: name the run to continue with --run");
   if (resume && !warm_start.empty()) throw ConfigError("--warm-start: not with --resume (one or the other)");
@@ -127,7 +130,7 @@ int Main(int argc, char** argv) {
     TrainerOptions opt;
     opt.config = cfg;
     opt.run_dir = cli.Get("--runs-dir") + "/" + cfg.run_id();
-    opt.threads = cli.GetInt("--threads");
+    opt.threads = threads;
     opt.checkpoint_every = cli.GetInt("--checkpoint-every");
     const bool tty = isatty(STDERR_FILENO);
     RunInProcessTraining(opt, [&](const TrainerProgress& p) {
@@ -144,7 +147,7 @@ int Main(int argc, char** argv) {
   opt.config = cfg;
   opt.runs_dir = cli.Get("--runs-dir");
   opt.bin_dir = SelfDirectory();
-  opt.actors = cli.GetInt("--actors");
+  opt.actors = actors;
   opt.envs_per_actor = cli.Has("--envs") ? cli.GetInt("--envs")
                                          : std::max(1, static_cast<int>((cfg.ppo().n_envs() + opt.actors - 1) / opt.actors));
   opt.checkpoint_every = cli.GetInt("--checkpoint-every");
@@ -154,7 +157,7 @@ int Main(int argc, char** argv) {
   opt.validation.sample = !cli.GetSwitch("--eval-argmax");
   opt.validation.bin_dir = opt.bin_dir;
   ValidateValidationOptions(opt.validation, opt.checkpoint_every, cfg);
-  opt.actor_nice = cli.GetInt("--actor-nice");
+  opt.actor_nice = cli.GetInt("--nice");
   opt.resume = resume;
   opt.warm_start = warm_start;
   if (!keystore.empty()) {

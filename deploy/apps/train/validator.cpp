@@ -105,7 +105,7 @@ bool Validator::Start(const Due& d) {
                                    std::to_string(cfg_.seeds().validation_base()), "--episodes",
                                    std::to_string(o_.episodes), "--threads", "1", "--nice", "19", "--media", "0",
                                    "--no-plots", "--name", "validation", "--out", dir};
-  if (o_.sample) argv.push_back("--sample");
+  if (!o_.sample) argv.push_back("--argmax");
   pid_ = SpawnLogged(argv, dir + "/qs-eval.log");
   running_ = d;
   return true;

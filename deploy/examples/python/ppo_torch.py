@@ -3,7 +3,7 @@
 (docs/python.md). Not a second trainer: qs-train is the project's trainer; this is an example of
 the Python API that a researcher can start from.
 
-    PYTHONPATH=build/release/python deploy/examples/python/ppo_torch.py --steps 100000 \
+    PYTHONPATH=build/release/python deploy/examples/python/ppo_torch.py --env-steps 100000 \
         --config single-room --csv runs/py-ppo/curve.csv
 
 The network is the thesis's (thesis Table 3.1, docs/network.md): a NatureCNN per image, FC 64
@@ -79,7 +79,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--config", default="single-room", help="scenario name or run config .pbtxt")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override, repeatable")
-    p.add_argument("--steps", type=int, default=100000, help="env steps to train for")
+    p.add_argument("--env-steps", type=int, default=100000, help="env steps to train for")
     p.add_argument("--envs", type=int, default=8)
     p.add_argument("--n-steps", type=int, default=64, help="rollout horizon per env per update")
     p.add_argument("--epochs", type=int, default=2)
@@ -128,7 +128,7 @@ def main():
     episode_start = torch.ones(N)
     ep_return, ep_invalid = np.zeros(N), np.zeros(N)
     env_steps, update = 0, 0
-    while env_steps < args.steps:
+    while env_steps < args.env_steps:
         t0 = time.time()
         update += 1
         first_state = (state[0].clone(), state[1].clone())

@@ -113,8 +113,8 @@ TEST_F(ExportCliTest, RefusesAnOutputPathThatCannotBeWritten) {
 
 TEST_F(ExportCliTest, RefusesBadFlags) {
   const std::string model = ModelFolder();
-  ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "--policy", model, "--onnx", tmp_ / "m.onnx", "--precision", "int8"}),
-                     "--precision int8");
+  ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "--policy", model, "--onnx", tmp_ / "m.onnx", "--weight-format", "int8"}),
+                     "--weight-format int8");
   ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "--onnx", tmp_ / "m.onnx"}), "--policy: required");
   ExpectOneLineError(RunBinary({QS_EXPORT_BINARY, "--policy", tmp_ / "missing", "--onnx", tmp_ / "m.onnx"}),
                      "neither a weights file nor a model folder");
