@@ -107,3 +107,10 @@ set_tests_properties(Validation.EvalEveryReportsEachResultAndKeepsTheBestPolicy 
 add_test(NAME Help.EveryBinaryAnswersHelpWithTheSharedFlags
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/help_test.sh $<TARGET_FILE_DIR:qs-train>)
 set_tests_properties(Help.EveryBinaryAnswersHelpWithTheSharedFlags PROPERTIES LABELS integration TIMEOUT 120)
+
+# The examples of docs/metrics.md against a live tiny run: the C subscriber's framed payloads
+# decoded by protoc, the Python one's lines from qs-monitor --json; bad input (about 20 s).
+add_test(NAME MetricsSubscribers.CAndPythonReadALiveRunsMetrics
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/integration/metrics_subscribers_test.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:metrics_subscriber>)
+set_tests_properties(MetricsSubscribers.CAndPythonReadALiveRunsMetrics PROPERTIES LABELS integration TIMEOUT 240)
