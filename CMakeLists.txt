@@ -17,6 +17,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# A result marked [[nodiscard]] (every Check*, Write and Wait*) that is dropped without a (void)
+# and a comment saying why is a build error, not a warning.
+add_compile_options(-Werror=unused-result)
 if(QS_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -43,40 +43,54 @@ std::optional<uint64_t> VersionOf(const std::string& name) {
   return v;
 }
 
-std::string CheckRng(const RngState& r, const char* what) {
-  if (r.s_size() != 4) return std::string(what) + " has " + std::to_string(r.s_size()) + " words, not 4";
-  if (r.s(0) == 0 && r.s(1) == 0 && r.s(2) == 0 && r.s(3) == 0) return std::string(what) + " is all zero";
-  return "";
+// False, with the problem in *detail, unless r is a usable xoshiro256** state.
+bool RngUsable(const RngState& r, const char* what, std::string* detail) {
+  if (r.s_size() != 4) *detail = std::string(what) + " has " + std::to_string(r.s_size()) + " words, not 4";
+  else if (r.s(0) == 0 && r.s(1) == 0 && r.s(2) == 0 && r.s(3) == 0) *detail = std::string(what) + " is all zero";
+  else return true;
+  return false;
 }
 
+// False, with the problem in *detail, unless m holds n finite moments (>= 0 if non_negative).
 template <typename Values>
-std::string CheckMoments(const Values& m, int64_t n, const char* what, bool non_negative) {
-  if (m.size() != n) return std::string("adam.") + what + " has " + std::to_string(m.size()) + " values, the weights " +
-                            std::to_string(n);
+bool MomentsUsable(const Values& m, int64_t n, const char* what, bool non_negative, std::string* detail) {
+  if (m.size() != n) {
+    *detail = std::string("adam.") + what + " has " + std::to_string(m.size()) + " values, the weights " + std::to_string(n);
+    return false;
+  }
   for (int64_t i = 0; i < n; ++i) {
     const float x = m.Get(static_cast<int>(i));
-    if (!std::isfinite(x) || (non_negative && x < 0))
-      return std::string("adam.") + what + " value " + std::to_string(i) + " is " + std::to_string(x);
+    if (!std::isfinite(x) || (non_negative && x < 0)) {
+      *detail = std::string("adam.") + what + " value " + std::to_string(i) + " is " + std::to_string(x);
+      return false;
+    }
   }
-  return "";
+  return true;
 }
 
-// The layout the weights message describes, or a problem with it. Checks what ParamLayout::Add
-// would assert on (unique names) and what could overflow (negative or huge dimensions).
-std::string RebuildLayout(const PolicyWeights& w, nn::ParamLayout* out) {
+// The layout the weights message describes in *out, or false with the problem in *detail. Checks
+// what ParamLayout::Add would assert on (unique names) and what could overflow (negative or huge
+// dimensions).
+bool RebuildLayout(const PolicyWeights& w, nn::ParamLayout* out, std::string* detail) {
   std::unordered_set<std::string> names;
   const int64_t limit = w.parameters_size();
   for (int i = 0; i < w.layout_size(); ++i) {
     const TensorLayout& t = w.layout(i);
-    if (!names.insert(t.name()).second) return "weights tensor name " + t.name() + " appears twice";
+    if (!names.insert(t.name()).second) {
+      *detail = "weights tensor name " + t.name() + " appears twice";
+      return false;
+    }
     int64_t numel = 1;
     for (int64_t d : t.shape()) {
-      if (d < 0 || (d > 0 && numel > limit / d)) return "weights tensor " + t.name() + " has an impossible shape";
+      if (d < 0 || (d > 0 && numel > limit / d)) {
+        *detail = "weights tensor " + t.name() + " has an impossible shape";
+        return false;
+      }
       numel *= d;
     }
     out->Add(t.name(), nn::Shape(t.shape().begin(), t.shape().end()));
   }
-  return "";
+  return true;
 }
 
 }  // namespace
@@ -102,8 +116,26 @@ Checkpoint MakeCheckpoint(const PpoUpdater& updater, const RunConfig& run, const
   return c;
 }
 
-std::string CheckCheckpoint(const Checkpoint& ckpt, const nn::ParamLayout* expected) {
-  if (!ckpt.has_weights()) return "no weights";
+const char* CheckpointProblemName(CheckpointProblem p) {
+  switch (p) {
+    case CheckpointProblem::kNone: return "none";
+    case CheckpointProblem::kWeights: return "weights";
+    case CheckpointProblem::kOptimizer: return "optimizer";
+    case CheckpointProblem::kCounters: return "counters";
+    case CheckpointProblem::kRandomState: return "random_state";
+    case CheckpointProblem::kReturnStats: return "return_stats";
+    case CheckpointProblem::kRunConfig: return "run_config";
+  }
+  return "unknown";
+}
+
+CheckpointProblem CheckCheckpoint(const Checkpoint& ckpt, const nn::ParamLayout* expected, std::string* detail) {
+  using P = CheckpointProblem;
+  auto fail = [&](P p, std::string what) {
+    *detail = std::move(what);
+    return p;
+  };
+  if (!ckpt.has_weights()) return fail(P::kWeights, "no weights");
   const PolicyWeights& w = ckpt.weights();
   std::vector<float> scratch(static_cast<size_t>(w.parameters_size()));
   try {
@@ -112,35 +144,39 @@ std::string CheckCheckpoint(const Checkpoint& ckpt, const nn::ParamLayout* expec
       nn::LoadWeightsProto(w, *expected, scratch.data());
     } else {
       nn::ParamLayout own;
-      if (std::string err = RebuildLayout(w, &own); !err.empty()) return err;
+      if (!RebuildLayout(w, &own, detail)) return P::kWeights;
       nn::LoadWeightsProto(w, own, scratch.data());
     }
   } catch (const nn::LayoutError& e) {
-    return e.what();
+    return fail(P::kWeights, e.what());
   }
   const int64_t n = w.parameters_size();
-  if (!ckpt.has_adam()) return "no Adam state";
-  if (ckpt.adam().step() < 0) return "adam.step is negative";
-  if (std::string err = CheckMoments(ckpt.adam().m(), n, "m", false); !err.empty()) return err;
-  if (std::string err = CheckMoments(ckpt.adam().v(), n, "v", true); !err.empty()) return err;
+  if (!ckpt.has_adam()) return fail(P::kOptimizer, "no Adam state");
+  if (ckpt.adam().step() < 0) return fail(P::kOptimizer, "adam.step is negative");
+  if (!MomentsUsable(ckpt.adam().m(), n, "m", false, detail)) return P::kOptimizer;
+  if (!MomentsUsable(ckpt.adam().v(), n, "v", true, detail)) return P::kOptimizer;
   if (ckpt.policy_version() != w.version())
-    return "policy_version " + std::to_string(ckpt.policy_version()) + " differs from the weights' version " +
-           std::to_string(w.version());
-  if (ckpt.env_steps() < 0) return "env_steps is negative";
-  if (ckpt.update_count() < 0) return "update_count is negative";
-  if (!ckpt.has_updater_rng()) return "no updater_rng";
-  if (std::string err = CheckRng(ckpt.updater_rng(), "updater_rng"); !err.empty()) return err;
-  if (ckpt.has_learner_rng())
-    if (std::string err = CheckRng(ckpt.learner_rng(), "learner_rng"); !err.empty()) return err;
-  if (ckpt.has_return_stats())
-    if (std::string err = ReturnScale::Check(ckpt.return_stats()); !err.empty()) return err;
-  if (!ckpt.has_run()) return "no run config";
-  return "";
+    return fail(P::kCounters, "policy_version " + std::to_string(ckpt.policy_version()) +
+                                  " differs from the weights' version " + std::to_string(w.version()));
+  if (ckpt.env_steps() < 0) return fail(P::kCounters, "env_steps is negative");
+  if (ckpt.update_count() < 0) return fail(P::kCounters, "update_count is negative");
+  if (!ckpt.has_updater_rng()) return fail(P::kRandomState, "no updater_rng");
+  if (!RngUsable(ckpt.updater_rng(), "updater_rng", detail)) return P::kRandomState;
+  if (ckpt.has_learner_rng() && !RngUsable(ckpt.learner_rng(), "learner_rng", detail)) return P::kRandomState;
+  if (ckpt.has_return_stats()) {
+    const ReturnStats& r = ckpt.return_stats();
+    if (!std::isfinite(r.count()) || !std::isfinite(r.mean()) || !std::isfinite(r.m2()))
+      return fail(P::kReturnStats, "return_stats not finite");
+    if (r.count() < 0 || r.m2() < 0) return fail(P::kReturnStats, "return_stats count or m2 below 0");
+  }
+  if (!ckpt.has_run()) return fail(P::kRunConfig, "no run config");
+  detail->clear();
+  return P::kNone;
 }
 
 LearnerState Restore(const Checkpoint& ckpt, PpoUpdater* updater) {
   nn::PolicyNet& net = updater->net();
-  if (std::string err = CheckCheckpoint(ckpt, &net.layout()); !err.empty())
+  if (std::string err; CheckCheckpoint(ckpt, &net.layout(), &err) != CheckpointProblem::kNone)
     throw nn::LayoutError("checkpoint does not fit this learner: " + err);
   Adam& adam = updater->optimizer();
   if (adam.size() != net.num_params())
@@ -193,7 +229,7 @@ Checkpoint DecodeCheckpointFile(std::string_view bytes, const std::string& name,
   Checkpoint ckpt;
   if (!ckpt.ParseFromArray(body.data(), static_cast<int>(body.size())))
     throw IoError(name + ": does not parse as qs.Checkpoint");
-  if (std::string err = CheckCheckpoint(ckpt, expected); !err.empty()) throw IoError(name + ": " + err);
+  if (std::string err; CheckCheckpoint(ckpt, expected, &err) != CheckpointProblem::kNone) throw IoError(name + ": " + err);
   return ckpt;
 }
 

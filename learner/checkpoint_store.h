@@ -47,11 +47,18 @@ struct LearnerState {
 // The checkpoint of updater's current state (weights version = updater.version()).
 Checkpoint MakeCheckpoint(const PpoUpdater& updater, const RunConfig& run, const LearnerState& learner);
 
-// "" if the checkpoint is self-consistent, else the first problem: weights fit their own layout
-// (hash, names, shapes, offsets, count, finite) and, if expected is given, that layout too; Adam
+// What can be wrong with a checkpoint, by the part of it that is wrong.
+enum class CheckpointProblem { kNone, kWeights, kOptimizer, kCounters, kRandomState, kReturnStats, kRunConfig };
+const char* CheckpointProblemName(CheckpointProblem p);
+
+// kNone if the checkpoint is self-consistent, else the first problem (its description in
+// *detail): weights fit their own layout (hash, names, shapes, offsets, count, finite) and, if
+// expected is given, that layout too; Adam
 // moments have one finite value per parameter (v >= 0); the version matches the weights'; counters
-// are non-negative; random states are 4 words, not all zero; the run config is present.
-std::string CheckCheckpoint(const Checkpoint& ckpt, const nn::ParamLayout* expected = nullptr);
+// are non-negative; random states are 4 words, not all zero; return statistics finite, count and
+// m2 >= 0; the run config is present.
+[[nodiscard]] CheckpointProblem CheckCheckpoint(const Checkpoint& ckpt, const nn::ParamLayout* expected,
+                                              std::string* detail);
 
 // Puts weights, Adam moments and step, the updater's random stream, version and env steps into
 // updater and returns the learner's part. Checks everything first (CheckCheckpoint against

@@ -110,7 +110,7 @@ void ActorService::Loop::Beat(ProcessState state) {
   st->set_chunks_sent(svc.chunks_sent_);
   st->set_episodes_done(episodes_done);
   input.Fill(run_reader, weights_reader, st);
-  status.Write(hb);
+  (void)status.Write(hb);  // keep-last topic: never waits for a full queue; a lost beat is made up by the next
 }
 
 bool ActorService::Loop::Join() {
@@ -159,7 +159,7 @@ bool ActorService::Loop::Publish() {
     ++svc.chunks_sent_;
   }
   for (const EpisodeSummary& s : out_episodes) {
-    episodes->Write(s);  // keep-last history: a slow monitor may miss old summaries, by design
+    (void)episodes->Write(s);  // keep-last history: never waits; a slow monitor may miss old summaries, by design
     ++episodes_done;
   }
   return true;
@@ -216,7 +216,9 @@ void ActorService::Run() {
     loop.BeatIfDue();
   }
   loop.Beat(STATE_STOPPING);
-  loop.chunks->WaitForAcks(std::chrono::seconds(2));
+  // Best effort: chunks still unacknowledged after 2 s go with the process (the learner counts
+  // the gap as lost), and stopping is not held up further.
+  (void)loop.chunks->WaitForAcks(std::chrono::seconds(2));
 }
 
 }  // namespace qs

@@ -39,18 +39,38 @@ void RolloutBatch::RecordState(int64_t e, int64_t t, const float* h, const float
 
 namespace {
 
-std::string FirstNonFinite(const char* name, const std::vector<float>& v) {
-  for (size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i])) return std::string(name) + "[" + std::to_string(i) + "] is not finite";
-  return "";
+// False, with the first non-finite value named in *detail, if v holds one.
+bool AllFinite(const char* name, const std::vector<float>& v, std::string* detail) {
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      *detail = std::string(name) + "[" + std::to_string(i) + "] is not finite";
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
 
-std::string CheckRolloutBatch(const RolloutBatch& b, int64_t n_actions) {
-  if (b.envs <= 0 || b.steps <= 0 || b.seq_len <= 0) return "empty batch or sequence length";
+const char* BatchProblemName(BatchProblem p) {
+  switch (p) {
+    case BatchProblem::kNone: return "none";
+    case BatchProblem::kBadShape: return "bad_shape";
+    case BatchProblem::kBadValue: return "bad_value";
+    case BatchProblem::kNonFinite: return "non_finite";
+  }
+  return "unknown";
+}
+
+BatchProblem CheckRolloutBatch(const RolloutBatch& b, int64_t n_actions, std::string* detail) {
+  auto fail = [&](BatchProblem p, std::string what) {
+    *detail = std::move(what);
+    return p;
+  };
+  if (b.envs <= 0 || b.steps <= 0 || b.seq_len <= 0) return fail(BatchProblem::kBadShape, "empty batch or sequence length");
   if (b.steps % b.seq_len != 0)
-    return "steps " + std::to_string(b.steps) + " is not a multiple of seq_len " + std::to_string(b.seq_len);
+    return fail(BatchProblem::kBadShape,
+                "steps " + std::to_string(b.steps) + " is not a multiple of seq_len " + std::to_string(b.seq_len));
   const size_t n = static_cast<size_t>(b.samples());
   struct Size {
     const char* name;
@@ -73,11 +93,12 @@ std::string CheckRolloutBatch(const RolloutBatch& b, int64_t n_actions) {
   };
   for (const Size& s : sizes)
     if (s.actual != s.expected)
-      return std::string(s.name) + " has " + std::to_string(s.actual) + " values, expected " + std::to_string(s.expected);
+      return fail(BatchProblem::kBadShape, std::string(s.name) + " has " + std::to_string(s.actual) +
+                                               " values, expected " + std::to_string(s.expected));
   for (size_t i = 0; i < n; ++i)
     if (b.actions[i] < 0 || b.actions[i] >= n_actions)
-      return "actions[" + std::to_string(i) + "] = " + std::to_string(b.actions[i]) + " is outside [0, " +
-             std::to_string(n_actions) + ")";
+      return fail(BatchProblem::kBadValue, "actions[" + std::to_string(i) + "] = " + std::to_string(b.actions[i]) +
+                                               " is outside [0, " + std::to_string(n_actions) + ")");
   for (const auto& [name, v] : {std::pair<const char*, const std::vector<float>*>{"action_vec", &b.action_vec},
                                 {"logp", &b.logp},
                                 {"values", &b.values},
@@ -86,10 +107,10 @@ std::string CheckRolloutBatch(const RolloutBatch& b, int64_t n_actions) {
                                 {"bootstrap_value", &b.bootstrap_value},
                                 {"seq_h", &b.seq_h},
                                 {"seq_c", &b.seq_c}}) {
-    std::string err = FirstNonFinite(name, *v);
-    if (!err.empty()) return err;
+    if (!AllFinite(name, *v, detail)) return BatchProblem::kNonFinite;
   }
-  return "";
+  detail->clear();
+  return BatchProblem::kNone;
 }
 
 }  // namespace qs

@@ -62,8 +62,13 @@ struct RolloutBatch {
   void RecordState(int64_t e, int64_t t, const float* h, const float* c);
 };
 
-// Empty if the batch is well formed: consistent sizes, steps a multiple of seq_len, actions in
-// [0, n_actions), every float finite. Otherwise a one-line description of the first problem.
-std::string CheckRolloutBatch(const RolloutBatch& batch, int64_t n_actions);
+// What can be wrong with a batch, as CheckChunk's ChunkProblem is for a chunk.
+enum class BatchProblem { kNone, kBadShape, kBadValue, kNonFinite };
+const char* BatchProblemName(BatchProblem p);
+
+// kNone if the batch is well formed: consistent sizes, steps a multiple of seq_len, actions in
+// [0, n_actions), every float finite. Otherwise the first problem, and its one-line description
+// in *detail.
+[[nodiscard]] BatchProblem CheckRolloutBatch(const RolloutBatch& batch, int64_t n_actions, std::string* detail);
 
 }  // namespace qs

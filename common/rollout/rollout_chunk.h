@@ -43,14 +43,14 @@ void ChunkFromBatchRow(const RolloutBatch& batch, int64_t e, const ObsEncoding& 
 
 // kNone if the chunk can be trained on as far as its header, fields and payload claim tell;
 // otherwise the first problem, with detail (for logs). Decodes nothing.
-ChunkProblem CheckChunk(const RolloutChunk& chunk, const ChunkShape& shape, std::string* detail);
+[[nodiscard]] ChunkProblem CheckChunk(const RolloutChunk& chunk, const ChunkShape& shape, std::string* detail);
 
 // Copies a chunk that passed CheckChunk into row `row` of batch (Allocate()d with steps and
 // seq_len equal to the chunk's L), decoding its observations straight into the row. A payload
 // that fails to decode returns its problem (the row is then partly written and must not be used).
-ChunkProblem CopyChunkToBatchRow(const RolloutChunk& chunk, int64_t row, RolloutBatch* batch);
+[[nodiscard]] ChunkProblem CopyChunkToBatchRow(const RolloutChunk& chunk, int64_t row, RolloutBatch* batch);
 
 // The chunk's observations [L, C, S, S] decoded into *out (replay; CheckChunk's shapes assumed).
-ChunkProblem DecodeChunkObservations(const RolloutChunk& chunk, std::string* out);
+[[nodiscard]] ChunkProblem DecodeChunkObservations(const RolloutChunk& chunk, std::string* out);
 
 }  // namespace qs

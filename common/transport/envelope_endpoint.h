@@ -41,7 +41,7 @@ class EnvelopeWriter {
   // full (reliable keep-all back-pressure) for at most TransportConfig.write_timeout_ms; returns
   // false if it timed out (nothing was written and the sequence number is not used: try again),
   // true once Cyclone has the sample. The bytes are copied before it returns.
-  bool Write(const uint8_t* payload, size_t size);
+  [[nodiscard]] bool Write(const uint8_t* payload, size_t size);
 
   const std::string& source() const { return source_; }
   uint64_t last_sequence() const { return sequence_; }  // 0 before the first write
@@ -49,11 +49,11 @@ class EnvelopeWriter {
 
   // Waits until at least n readers match (volatile topics lose what is written before), the
   // timeout passes (false) or shutdown is requested (false).
-  bool WaitForReaders(int n, std::chrono::milliseconds timeout);
+  [[nodiscard]] bool WaitForReaders(int n, std::chrono::milliseconds timeout);
 
   // Waits until every matched reader has acknowledged everything written (true) or the timeout
   // passes (false). Call before deleting a writer whose last samples must arrive.
-  bool WaitForAcks(std::chrono::milliseconds timeout);
+  [[nodiscard]] bool WaitForAcks(std::chrono::milliseconds timeout);
 
   dds_entity_t handle() const { return writer_; }
 
@@ -87,7 +87,7 @@ class EnvelopeReader {
 
   // Waits until a sample is available, the timeout passes or shutdown is requested (which wins
   // over data). On a waitset: no polling.
-  WaitResult Wait(std::chrono::nanoseconds timeout);
+  [[nodiscard]] WaitResult Wait(std::chrono::nanoseconds timeout);
 
   // Takes up to max_samples available samples without waiting and calls fn for each one with
   // data and a non-empty payload (empty ones are counted and skipped). Returns how many it
@@ -107,7 +107,7 @@ class EnvelopeReader {
   int alive_writers() const;
 
   // Waits until at least n writers match, the timeout passes (false) or shutdown (false).
-  bool WaitForWriters(int n, std::chrono::milliseconds timeout);
+  [[nodiscard]] bool WaitForWriters(int n, std::chrono::milliseconds timeout);
 
   dds_entity_t handle() const { return reader_; }
   dds_entity_t read_condition() const { return read_condition_; }

@@ -40,7 +40,7 @@ class Reader {
   // Appends up to max_messages messages to *out, waiting up to timeout for the first. kData if
   // it appended at least one; kShutdown once shutdown is requested (even if data is waiting);
   // kTimeout otherwise (malformed samples alone do not end the wait early).
-  WaitResult Take(std::vector<Received<Msg>>* out, std::chrono::nanoseconds timeout, size_t max_messages = 16) {
+  [[nodiscard]] WaitResult Take(std::vector<Received<Msg>>* out, std::chrono::nanoseconds timeout, size_t max_messages = 16) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (true) {
       if (endpoint_.participant().shutdown_requested()) return WaitResult::kShutdown;
@@ -88,7 +88,7 @@ class Reader {
   int matched_writers() const { return endpoint_.matched_writers(); }
   int alive_writers() const { return endpoint_.alive_writers(); }
   uint64_t rejected() const { return endpoint_.rejected(); }
-  bool WaitForWriters(int n, std::chrono::milliseconds timeout) { return endpoint_.WaitForWriters(n, timeout); }
+  [[nodiscard]] bool WaitForWriters(int n, std::chrono::milliseconds timeout) { return endpoint_.WaitForWriters(n, timeout); }
   EnvelopeReader& endpoint() { return endpoint_; }
 
  private:

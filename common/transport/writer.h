@@ -30,7 +30,7 @@ class Writer {
   // True once written; false if the topic's queue stayed full for write_timeout_ms (nothing was
   // written: call again). A message that serialises to no bytes is a programming error (readers
   // count empty payloads as malformed): std::invalid_argument.
-  bool Write(const Msg& msg) {
+  [[nodiscard]] bool Write(const Msg& msg) {
     const size_t size = msg.ByteSizeLong();
     if (size == 0) throw std::invalid_argument("Writer<" + msg.GetTypeName() + ">::Write: empty message");
     if (buffer_.size() < size) buffer_.resize(size);
@@ -40,8 +40,8 @@ class Writer {
 
   uint64_t last_sequence() const { return endpoint_.last_sequence(); }
   int matched_readers() const { return endpoint_.matched_readers(); }
-  bool WaitForReaders(int n, std::chrono::milliseconds timeout) { return endpoint_.WaitForReaders(n, timeout); }
-  bool WaitForAcks(std::chrono::milliseconds timeout) { return endpoint_.WaitForAcks(timeout); }
+  [[nodiscard]] bool WaitForReaders(int n, std::chrono::milliseconds timeout) { return endpoint_.WaitForReaders(n, timeout); }
+  [[nodiscard]] bool WaitForAcks(std::chrono::milliseconds timeout) { return endpoint_.WaitForAcks(timeout); }
   EnvelopeWriter& endpoint() { return endpoint_; }
 
  private:

@@ -68,17 +68,18 @@ UpdateStats PpoUpdater::Update(const RolloutBatch& batch) {
     return stats;
   };
 
-  std::string err = CheckRolloutBatch(batch, net_->config().n_actions);
-  if (err.empty() && batch.seq_len != cfg_.seq_len())
-    err = "batch seq_len " + std::to_string(batch.seq_len) + " differs from ppo.seq_len " +
-          std::to_string(cfg_.seq_len());
-  if (err.empty() && (batch.hidden != net_->config().state_size() || batch.image_size != net_->config().image_size ||
-                      batch.action_vector_size != net_->config().action_vector_size ||
-                      batch.channels != net_->config().inputs.channels()))
-    err = "batch shape (hidden " + std::to_string(batch.hidden) + ", image " + std::to_string(batch.image_size) +
-          ", channels " + std::to_string(batch.channels) + ", action vector " +
-          std::to_string(batch.action_vector_size) + ") does not fit the network";
-  if (!err.empty()) return finish("malformed batch: " + err);
+  std::string err;  // why the batch cannot be trained on: the skip reason
+  if (CheckRolloutBatch(batch, net_->config().n_actions, &err) != BatchProblem::kNone)
+    return finish("malformed batch: " + err);
+  if (batch.seq_len != cfg_.seq_len())
+    return finish("malformed batch: batch seq_len " + std::to_string(batch.seq_len) + " differs from ppo.seq_len " +
+                  std::to_string(cfg_.seq_len()));
+  if (batch.hidden != net_->config().state_size() || batch.image_size != net_->config().image_size ||
+      batch.action_vector_size != net_->config().action_vector_size ||
+      batch.channels != net_->config().inputs.channels())
+    return finish("malformed batch: batch shape (hidden " + std::to_string(batch.hidden) + ", image " +
+                  std::to_string(batch.image_size) + ", channels " + std::to_string(batch.channels) +
+                  ", action vector " + std::to_string(batch.action_vector_size) + ") does not fit the network");
 
   // Rollback point of the reward statistics too: a skipped update leaves no trace.
   const ReturnScale saved_scale = return_scale_;

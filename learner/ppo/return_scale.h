@@ -17,8 +17,6 @@
 // RunningMeanStd. Not thread-safe; saved in checkpoints (proto/checkpoint.proto ReturnStats).
 #pragma once
 
-#include <string>
-
 #include "common/rollout/rollout_batch.h"
 #include "proto/checkpoint.pb.h"
 
@@ -37,9 +35,7 @@ class ReturnScale {
   double variance() const { return count_ > 0 ? m2_ / count_ : 0.0; }
 
   ReturnStats ToProto() const;
-  // "" if stats can be restored (finite, count and m2 >= 0), else the first problem.
-  static std::string Check(const ReturnStats& stats);
-  // stats must pass Check.
+  // stats must be usable (CheckCheckpoint checks a checkpoint's: finite, count and m2 >= 0).
   void FromProto(const ReturnStats& stats);
 
  private:

@@ -120,8 +120,10 @@ LearnerService::Loop::Loop(const LearnerOptions& o, Participant* p)
     recorder.emplace(StoreOptionsFor(cfg, folder.rollouts(), "learner"));
   }
   if (const auto v = NewestValidationResult(folder.validation(), 0)) validation_reported = v->policy_version();
-  run_writer.Write(cfg);
-  weights_writer.Write(nn::ToWeightsProto(net, updater.version()));
+  // Keep-last, transient-local topics: a write replaces the previous sample and never waits for a
+  // full queue (the false of Writer::Write only happens on keep-all topics such as qs/rollout).
+  (void)run_writer.Write(cfg);
+  (void)weights_writer.Write(nn::ToWeightsProto(net, updater.version()));
   spdlog::info("run '{}': published config and weights v{}; waiting for chunks", run, updater.version());
 }
 
@@ -170,7 +172,7 @@ void LearnerService::Loop::Heartbeat(ProcessState state) {
   st->set_env_steps_per_s(static_cast<float>(updater.env_steps() / std::max(1e-9, Seconds(start, Clock::now()))));
   st->set_chunks_buffered(static_cast<uint32_t>(intake.filled()));
   st->set_uptime_s(Seconds(start, Clock::now()));
-  status_writer.Write(hb);
+  (void)status_writer.Write(hb);  // keep-last: never waits; a lost beat is made up by the next
 }
 
 void LearnerService::Loop::BeatIfDue(bool idle) {
@@ -217,11 +219,11 @@ void LearnerService::Loop::UpdateAndReport() {
   ++update;
   spdlog::debug("update {} batch by actor: {}", update, intake.DescribeSources());
   if (s.skipped) spdlog::warn("update {} skipped, weights kept: {}", update, s.skip_reason);
-  weights_writer.Write(nn::ToWeightsProto(net, updater.version()));
+  (void)weights_writer.Write(nn::ToWeightsProto(net, updater.version()));  // keep-last: never waits
   TakeSideTopics();
   const auto now = Clock::now();
   const TrainingMetrics m = Metrics(s, now);
-  metrics_writer.Write(m);
+  (void)metrics_writer.Write(m);  // keep-last history: never waits; a slow monitor misses old lines, not the log
   log.Write(m);
   spdlog::info("update {} v{}: {} env steps, return {:.2f}, success {:.2f}, H_mu {:.3f}, {:.0f} steps/s", update,
                updater.version(), updater.env_steps(), m.episodes().mean_return(), m.episodes().success_rate(),
@@ -243,8 +245,10 @@ void LearnerService::Loop::Finish() {
                  r.files_finished(), r.dir(), r.active() ? "" : " (stopped early: " + r.error() + ")");
   }
   Heartbeat(STATE_STOPPING);
-  weights_writer.WaitForAcks(std::chrono::seconds(2));
-  metrics_writer.WaitForAcks(std::chrono::seconds(2));
+  // Best effort before exiting: a reader that has not acknowledged the last weights or metrics
+  // within 2 s reads them from the checkpoint and metrics.jsonl instead.
+  (void)weights_writer.WaitForAcks(std::chrono::seconds(2));
+  (void)metrics_writer.WaitForAcks(std::chrono::seconds(2));
   spdlog::info("run '{}' stopped after {} updates, {} env steps; checkpoint in {}", run, update, updater.env_steps(),
                checkpoints.dir());
 }

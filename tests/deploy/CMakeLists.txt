@@ -9,7 +9,7 @@ target_compile_definitions(test_deploy_export PRIVATE QS_EXPORT_BINARY="$<TARGET
 qs_add_test(test_deploy_export_shipped apps/export/shipped_model_test.cpp)
 target_link_libraries(test_deploy_export_shipped PRIVATE qs_export)
 # deploy/apps/train: what qs-train decides before it starts the learner and the actors.
-qs_add_test(test_deploy_train apps/train/launcher_test.cpp apps/train/validator_test.cpp)
+qs_add_test(test_deploy_train apps/train/launcher_test.cpp apps/train/validator_test.cpp apps/train/in_process_trainer_test.cpp)
 target_link_libraries(test_deploy_train PRIVATE qs_train)
 # deploy/analysis: qs-analysis's tests (pytest; the interpreter alone, not the Python module).
 if(Python3_Interpreter_FOUND)

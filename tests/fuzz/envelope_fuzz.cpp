@@ -28,7 +28,8 @@ void ParseAll(const uint8_t* data, size_t size) {
         b->Allocate(2, kSteps, kSteps, kImage, kVector, kHidden);
         return b;
       }();
-      qs::CopyChunkToBatchRow(chunk, 1, batch);
+      // Any problem of the payload is a result, not a crash: what the fuzzer looks for is the latter.
+      (void)qs::CopyChunkToBatchRow(chunk, 1, batch);
     }
   }
   qs::PolicyWeights weights;

@@ -127,7 +127,7 @@ class RunListener {
     std::vector<Received<TrainingMetrics>> m;
     std::vector<Received<Heartbeat>> h;
     while (!done_) {
-      metrics_.Take(&m, std::chrono::milliseconds(50));
+      (void)metrics_.Take(&m, std::chrono::milliseconds(50));  // done_ is the loop's condition
       status_.TakeAvailable(&h, 256);
       std::lock_guard lock(mu_);
       for (auto& r : m) seen_.push_back(r.message);

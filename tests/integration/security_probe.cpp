@@ -128,7 +128,7 @@ int Listen(Participant& p, const TransportConfig& tc, const std::string& run, do
   Reader<TrainingMetrics> metrics(p, kMetricsTopic, run, tc);
   std::vector<Received<TrainingMetrics>> got;
   const auto end = Clock::now() + std::chrono::duration<double>(seconds);
-  while (got.empty() && Clock::now() < end) metrics.Take(&got, 200ms);
+  while (got.empty() && Clock::now() < end) (void)metrics.Take(&got, 200ms);  // the loop's conditions decide
   std::printf("received %zu\n", got.size());
   return 0;
 }

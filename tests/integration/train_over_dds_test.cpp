@@ -63,7 +63,7 @@ TEST(TrainOverDdsTest, LearnerAndTwoActorsCompleteThreeUpdates) {
     std::vector<Received<TrainingMetrics>> m;
     std::vector<Received<Heartbeat>> h;
     while (!done) {
-      metrics.Take(&m, 50ms);
+      (void)metrics.Take(&m, 50ms);  // done is the loop's condition
       status.TakeAvailable(&h);
       for (auto& r : m) seen.push_back(r.message);
       std::lock_guard<std::mutex> lock(heard);
@@ -241,7 +241,7 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < deadline) {
       m.clear();
-      metrics.Take(&m, 100ms);
+      (void)metrics.Take(&m, 100ms);  // the loop's conditions decide
       for (const auto& r : m) {
         if (r.message.update() >= at_least) return r.message;
       }
@@ -285,7 +285,7 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   // The first weights the resumed learner publishes are the checkpoint's, bit for bit.
   std::vector<Received<PolicyWeights>> w;
   const auto deadline = std::chrono::steady_clock::now() + 30s;
-  while (w.empty() && std::chrono::steady_clock::now() < deadline) weights.Take(&w, 100ms);
+  while (w.empty() && std::chrono::steady_clock::now() < deadline) (void)weights.Take(&w, 100ms);
   ASSERT_FALSE(w.empty());
   EXPECT_EQ(w.front().message.version(), v);
   ASSERT_EQ(w.front().message.parameters_size(), ckpt.weights().parameters_size());

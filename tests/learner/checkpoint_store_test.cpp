@@ -371,13 +371,30 @@ TEST(CheckpointStoreTest, CheckCheckpointNamesEachInconsistency) {
   const RunConfig run = ToyRun();
   Learner a(run);
   const Checkpoint good = MakeCheckpoint(a.updater, run, {3, std::array<uint64_t, 4>{1, 2, 3, 4}});
-  EXPECT_EQ(CheckCheckpoint(good), "");
-  EXPECT_EQ(CheckCheckpoint(good, &a.net.layout()), "");
+  std::string detail = "stale";
+  EXPECT_EQ(CheckCheckpoint(good, nullptr, &detail), CheckpointProblem::kNone);
+  EXPECT_EQ(detail, "");
+  EXPECT_EQ(CheckCheckpoint(good, &a.net.layout(), &detail), CheckpointProblem::kNone) << detail;
+  // The description of the first problem (each edit also names its part, below).
   auto broken = [&](auto&& edit) {
     Checkpoint c = good;
     edit(c);
-    return CheckCheckpoint(c);
+    std::string why;
+    EXPECT_NE(CheckCheckpoint(c, nullptr, &why), CheckpointProblem::kNone);
+    return why;
   };
+  auto part = [&](auto&& edit) {
+    Checkpoint c = good;
+    edit(c);
+    std::string why;
+    return CheckCheckpoint(c, nullptr, &why);
+  };
+  EXPECT_EQ(part([](Checkpoint& c) { c.mutable_adam()->set_v(7, -1.0f); }), CheckpointProblem::kOptimizer);
+  EXPECT_EQ(part([](Checkpoint& c) { c.set_policy_version(9); }), CheckpointProblem::kCounters);
+  EXPECT_EQ(part([](Checkpoint& c) { c.mutable_updater_rng()->clear_s(); }), CheckpointProblem::kRandomState);
+  EXPECT_EQ(part([](Checkpoint& c) { c.clear_run(); }), CheckpointProblem::kRunConfig);
+  EXPECT_EQ(part([](Checkpoint& c) { c.mutable_weights()->set_layout_hash(1); }), CheckpointProblem::kWeights);
+  EXPECT_EQ(part([](Checkpoint& c) { c.mutable_return_stats()->set_count(-1); }), CheckpointProblem::kReturnStats);
   EXPECT_NE(broken([](Checkpoint& c) { c.mutable_adam()->set_v(7, -1.0f); }).find("adam.v value 7"), std::string::npos);
   EXPECT_NE(broken([](Checkpoint& c) { c.mutable_adam()->set_m(0, std::nanf("")); }).find("adam.m value 0"),
             std::string::npos);
@@ -391,7 +408,10 @@ TEST(CheckpointStoreTest, CheckCheckpointNamesEachInconsistency) {
             }).find("learner_rng is all zero"),
             std::string::npos);
   EXPECT_NE(broken([](Checkpoint& c) { c.clear_run(); }).find("no run config"), std::string::npos);
-  EXPECT_NE(broken([](Checkpoint& c) { c.mutable_return_stats()->set_m2(-1); }).find("return_stats"), std::string::npos);
+  EXPECT_NE(broken([](Checkpoint& c) { c.mutable_return_stats()->set_m2(-1); }).find("return_stats count or m2 below 0"),
+            std::string::npos);
+  EXPECT_NE(broken([](Checkpoint& c) { c.mutable_return_stats()->set_mean(std::nan("")); }).find("return_stats not finite"),
+            std::string::npos);
   EXPECT_NE(broken([](Checkpoint& c) { c.mutable_weights()->mutable_layout(1)->set_name(c.weights().layout(0).name()); })
                 .find("appears twice"),
             std::string::npos);

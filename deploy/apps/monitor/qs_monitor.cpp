@@ -95,7 +95,7 @@ int Main(int argc, char** argv) {
     m.clear();
     e.clear();
     h.clear();
-    metrics.Take(&m, 200ms);
+    (void)metrics.Take(&m, 200ms);  // a wait of at most 200 ms; shutdown is the loop's own condition
     episodes.TakeAvailable(&e, 256);
     status.TakeAvailable(&h, 256);
     if (once) {

@@ -262,7 +262,7 @@ int RunLauncher(const LaunchOptions& o) {
     }
     children.RestartDeadActors(stopping);
     got.clear();
-    metrics.Take(&got, 200ms);
+    (void)metrics.Take(&got, 200ms);  // at most 200 ms; the loop's conditions are the learner and the signals
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (const auto& r : got) {
       // The first update's batch was collected in this launch: the run stood one batch earlier.

@@ -74,6 +74,9 @@ TEST(Runner, RunsTheWholeBudgetAndRecordsTheFirstSuccess) {
 TEST(Runner, ResultsDoNotDependOnTheThreadCount) {
   for (const char* p : {"random", "greedy"}) {
     const auto a = RunEpisodes(p, 1, 0.05f, 12), b = RunEpisodes(p, 3, 0.05f, 12);
+    // Sizes first: an empty result must not pass the loop below by having nothing to compare.
+    ASSERT_EQ(a.size(), 3u) << p;  // seeds 3, 4, 5
+    ASSERT_EQ(b.size(), a.size()) << p;
     for (size_t i = 0; i < a.size(); ++i) {
       EXPECT_EQ(a[i].h_mu, b[i].h_mu) << p;
       EXPECT_EQ(a[i].invalid_actions, b[i].invalid_actions) << p;

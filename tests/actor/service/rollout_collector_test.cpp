@@ -30,7 +30,8 @@ TEST(RolloutCollectorTest, FillsAWellFormedBatchAndReportsEpisodes) {
   RolloutCollector collector(f.envs.get(), f.net.get(), 7);
   std::vector<FinishedEpisode> episodes;
   collector.Collect(&f.batch, &episodes);
-  EXPECT_EQ(CheckRolloutBatch(f.batch, 6), "");
+  std::string problem;
+  EXPECT_EQ(CheckRolloutBatch(f.batch, 6, &problem), BatchProblem::kNone) << problem;
   // 32 steps with 12-step episodes: every env ends episodes after steps 11 and 23.
   ASSERT_EQ(episodes.size(), 6u);
   for (int e = 0; e < 3; ++e) {

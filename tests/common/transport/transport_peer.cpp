@@ -97,7 +97,7 @@ int Heartbeat(qs::Participant& p, const qs::TransportConfig& cfg, const std::str
   hb.mutable_actor()->set_state(qs::STATE_RUNNING);
   bool said = false;
   while (true) {
-    out.Write(hb);
+    (void)out.Write(hb);  // keep-last: never waits
     if (!said) Say("ready"), said = true;
     std::this_thread::sleep_for(100ms);
   }

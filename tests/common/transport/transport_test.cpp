@@ -97,7 +97,8 @@ template <typename Msg>
 std::vector<Received<Msg>> TakeN(Reader<Msg>& reader, size_t n, std::chrono::milliseconds timeout) {
   std::vector<Received<Msg>> got;
   const auto deadline = Clock::now() + timeout;
-  while (got.size() < n && Clock::now() < deadline) reader.Take(&got, deadline - Clock::now(), n - got.size());
+  // The loop's own conditions decide; a timeout or a shutdown only ends one wait.
+  while (got.size() < n && Clock::now() < deadline) (void)reader.Take(&got, deadline - Clock::now(), n - got.size());
   return got;
 }
 
@@ -418,7 +419,7 @@ TEST(TransportTest, MalformedPayloadsAreCountedNotThrown) {
   EXPECT_EQ(c.deserialised, 0u);
 
   Writer<RolloutChunk> typed(p, kRolloutTopic, run, "w", cfg);
-  EXPECT_THROW(typed.Write(RolloutChunk()), std::invalid_argument);  // would be read as malformed
+  EXPECT_THROW((void)typed.Write(RolloutChunk()), std::invalid_argument);  // would be read as malformed
 }
 
 TEST(TransportTest, ShutdownWakesAWaitingReaderPromptly) {

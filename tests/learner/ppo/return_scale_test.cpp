@@ -1,6 +1,7 @@
 // ReturnScale (ppo.normalize_reward): the discounted returns it measures, worked out by hand
 // (gamma = 0.5 keeps the arithmetic exact), the merge of batches, the scale GAE then applies,
-// and the updater's use of it, including the rollback of a skipped update.
+// and the updater's use of it, including the rollback of a skipped update. (A checkpoint's
+// statistics are checked by CheckCheckpoint: checkpoint_store_test.)
 #include "learner/ppo/return_scale.h"
 
 #include <gtest/gtest.h>
@@ -69,20 +70,10 @@ TEST(ReturnScaleTest, BootstrapValuesAreInTheScaledUnitsOfTheCritic) {
   EXPECT_NEAR(rs.variance(), var, 1e-9);
   // Restored from a checkpoint's statistics, it goes on exactly as the original.
   ReturnScale restored;
-  ASSERT_EQ(ReturnScale::Check(before), "");
   restored.FromProto(before);
   restored.Observe(b, 0.5);
   EXPECT_EQ(restored.mean(), rs.mean());
   EXPECT_EQ(restored.variance(), rs.variance());
-}
-
-TEST(ReturnScaleTest, CheckNamesWhatCannotBeRestored) {
-  ReturnStats s;
-  s.set_count(-1);
-  EXPECT_NE(ReturnScale::Check(s).find("below 0"), std::string::npos);
-  s.set_count(3);
-  s.set_m2(std::numeric_limits<double>::quiet_NaN());
-  EXPECT_NE(ReturnScale::Check(s).find("not finite"), std::string::npos);
 }
 
 TEST(ReturnScaleTest, GaeMultipliesTheRewardsByTheScale) {
