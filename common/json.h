@@ -1,8 +1,11 @@
-// A JSON string literal for hand-written JSON lines (metrics.jsonl, qs-replay stats --json):
-// quotes, backslashes and control characters escaped, since paths and error messages may hold
-// any of them. Bytes >= 0x80 pass through (UTF-8 stays UTF-8).
+// The two pieces of the JSON that is written by hand (qs-eval's summary.json, qs-replay stats
+// --json); metrics.jsonl and other protobuf messages go through protobuf's JSON printer instead.
+//
+// JsonQuote: a JSON string literal: quotes, backslashes and control characters escaped, since
+// paths and error messages may hold any of them. Bytes >= 0x80 pass through (UTF-8 stays UTF-8).
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -25,6 +28,15 @@ inline std::string JsonQuote(std::string_view s) {
     }
   }
   return out + "\"";
+}
+
+// A JSON number printed with the printf format fmt (a %g one), or null: JSON has no NaN or
+// infinity, and a value from elsewhere (a damaged file) may be either.
+inline std::string JsonNumber(double v, const char* fmt = "%.9g") {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
 }
 
 }  // namespace qs

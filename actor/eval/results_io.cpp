@@ -15,36 +15,14 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/json.h"
 
 namespace qs {
 namespace fs = std::filesystem;
 namespace {
 
-std::string Num(double v, const char* fmt = "%.9g") {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\', out += c;
-    else if (c == '\n') out += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
 std::string JsonMeanStd(const MeanStd& m) {
-  return "{\"mean\": " + Num(m.mean) + ", \"std\": " + Num(m.std) + ", \"n\": " + std::to_string(m.n) + "}";
+  return "{\"mean\": " + JsonNumber(m.mean) + ", \"std\": " + JsonNumber(m.std) + ", \"n\": " + std::to_string(m.n) + "}";
 }
 
 std::vector<std::string> SplitCsv(const std::string& line) {
@@ -101,9 +79,9 @@ void WriteEpisodesCsv(const std::string& path, const std::vector<EpisodeRecord>&
   s += '\n';
   for (const EpisodeRecord& r : records) {
     s += std::to_string(r.seed) + ',' + (r.success() ? "1" : "0") + ',' + std::to_string(r.success_step) + ',' +
-         Num(r.EntropyAt(mid)) + ',' + Num(r.EntropyAt(budget)) + ',' + std::to_string(r.invalid_actions) + ',' +
-         Num(r.ret, "%.17g") + ',' + Num(r.ret_full, "%.17g");
-    for (float h : r.h_mu) s += ',' + Num(h);
+         JsonNumber(r.EntropyAt(mid)) + ',' + JsonNumber(r.EntropyAt(budget)) + ',' + std::to_string(r.invalid_actions) + ',' +
+         JsonNumber(r.ret, "%.17g") + ',' + JsonNumber(r.ret_full, "%.17g");
+    for (float h : r.h_mu) s += ',' + JsonNumber(h);
     s += '\n';
   }
   WriteTextFile(path, s);
@@ -181,21 +159,21 @@ std::vector<EpisodeRecord> ReadEpisodesCsv(const std::string& path) {
 void WriteCurvesCsv(const std::string& path, const EvalSummary& s) {
   std::string out = "step,mean,p5,p95,success_rate\n";
   for (int t = 0; t <= s.budget; ++t)
-    out += std::to_string(t) + ',' + Num(s.mean_h[t]) + ',' + Num(s.p5_h[t]) + ',' + Num(s.p95_h[t]) + ',' + Num(s.success_rate[t]) + '\n';
+    out += std::to_string(t) + ',' + JsonNumber(s.mean_h[t]) + ',' + JsonNumber(s.p5_h[t]) + ',' + JsonNumber(s.p95_h[t]) + ',' + JsonNumber(s.success_rate[t]) + '\n';
   WriteTextFile(path, out);
 }
 
 void WriteSummaryJson(const std::string& path, const EvalSummary& s, const std::string& extra) {
   std::string j = "{\n";
-  j += "  \"method\": " + JsonString(s.method) + ",\n";
-  j += "  \"scenario\": " + JsonString(s.scenario) + ",\n";
+  j += "  \"method\": " + JsonQuote(s.method) + ",\n";
+  j += "  \"scenario\": " + JsonQuote(s.scenario) + ",\n";
   j += "  \"episodes\": " + std::to_string(s.episodes) + ",\n";
   j += "  \"first_seed\": " + std::to_string(s.first_seed) + ",\n";
   j += "  \"budget\": " + std::to_string(s.budget) + ",\n";
   j += "  \"mid_step\": " + std::to_string(s.mid) + ",\n";
-  j += "  \"beta\": " + Num(s.beta, "%.7g") + ",\n";
-  j += "  \"success_rate_mid\": " + Num(s.success_mid) + ",\n";
-  j += "  \"success_rate_end\": " + Num(s.success_end) + ",\n";
+  j += "  \"beta\": " + JsonNumber(s.beta, "%.7g") + ",\n";
+  j += "  \"success_rate_mid\": " + JsonNumber(s.success_mid) + ",\n";
+  j += "  \"success_rate_end\": " + JsonNumber(s.success_end) + ",\n";
   j += "  \"successes\": " + std::to_string(s.successes) + ",\n";
   j += "  \"steps_to_success\": " + JsonMeanStd(s.steps_to_success) + ",\n";
   j += "  \"residual_entropy\": " + JsonMeanStd(s.residual_entropy) + ",\n";

@@ -14,13 +14,8 @@ namespace {
 
 using EpisodeKey = std::tuple<uint32_t, uint32_t, uint64_t>;
 
-// JSON has no NaN or infinity: a file from elsewhere could hold them.
-std::string Number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+// Six digits: these are summaries for a reader, not data to compute with.
+std::string Number(double v) { return JsonNumber(v, "%.6g"); }
 
 }  // namespace
 
