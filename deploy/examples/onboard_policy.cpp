@@ -4,7 +4,13 @@
 // the actions PolicyNet took on them, recorded beside them, are what the result is checked
 // against.
 //
-//   onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print]
+//   onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print] [--argmax] [--sample-seed S]
+//
+// It acts as the headline results do: each action is sampled from the policy's softmax, with a
+// seeded stream of its own (SplitMix64, --sample-seed); --argmax takes the most probable action.
+// Either way the check is that the model computes the function PolicyNet computed: its most
+// probable action is the recorded one at every step (the observations are replayed from disk, so
+// the action taken does not change what comes next).
 //
 // EPISODE_DIR holds steps.csv (step, episode_start, av0..av8, action, value, logit0..logit5) and,
 // per step t and image the model reads, step-<tttt>-<depth|local_map|global_map>.png (8-bit, S x S).
@@ -35,6 +41,32 @@ constexpr const char* kFormat = "quadsearch-policy-step-1";
 struct Failure : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// SplitMix64 (Steele et al. 2014): a seeded stream of uniform numbers in [0, 1), small enough to
+// carry to a robot with this file.
+struct SplitMix64 {
+  uint64_t state;
+  double NextUnit() {
+    uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  }
+};
+
+// The action whose softmax(logits) interval holds u (inverse CDF, in double).
+int Sample(const float* logits, int n, double u) {
+  double top = logits[0], total = 0;
+  for (int a = 1; a < n; ++a) top = std::max(top, static_cast<double>(logits[a]));
+  std::vector<double> p(static_cast<size_t>(n));
+  for (int a = 0; a < n; ++a) total += p[static_cast<size_t>(a)] = std::exp(logits[a] - top);
+  double cumulative = 0;
+  for (int a = 0; a < n; ++a) {
+    cumulative += p[static_cast<size_t>(a)] / total;
+    if (u < cumulative) return a;
+  }
+  return n - 1;
+}
 
 // ONNX's ModelProto.metadata_props, read from the protobuf wire format directly: OpenCV's dnn
 // does not expose them, and this program should need no protobuf library. Only the top level
@@ -181,23 +213,28 @@ cv::Mat ImageBlob(const std::string& path, int size) {
 int Run(int argc, char** argv) {
   std::vector<std::string> pos;
   int threads = -1;
-  bool print = false;
+  bool print = false, argmax = false;
+  uint64_t sample_seed = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (a == "--print") print = true;
+    else if (a == "--argmax") argmax = true;
+    else if (a == "--sample-seed" && i + 1 < argc) sample_seed = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--help") {
-      std::printf("usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print]\n"
+      std::printf("usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print] [--argmax] [--sample-seed S]\n"
                   "Steps an exported policy (qs-export) over a recorded reference run with OpenCV's dnn and checks\n"
                   "every action against the one PolicyNet took (exit 0 if all match).\n\n"
                   "  --threads N   OpenCV's threads (unless given: OpenCV's own choice)\n"
                   "  --print       print every step's action and value\n"
+                  "  --argmax      act by the most probable action (unless given: sampled from the softmax)\n"
+                  "  --sample-seed S   seed of the sampling stream (unless given: 1)\n"
                   "  --help        this text\n");
       return 0;
-    } else if (a.rfind("--", 0) == 0) throw Failure(a + ": unknown flag (usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print])");
+    } else if (a.rfind("--", 0) == 0) throw Failure(a + ": unknown flag (usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print] [--argmax] [--sample-seed S])");
     else pos.push_back(a);
   }
-  if (pos.size() != 2) throw Failure("usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print]");
+  if (pos.size() != 2) throw Failure("usage: onboard_policy MODEL.onnx EPISODE_DIR [--threads N] [--print] [--argmax] [--sample-seed S]");
   const std::string model_path = pos[0], dir = pos[1];
 
   // What the model is and what it reads, from its metadata, before anything is run.
@@ -228,6 +265,7 @@ int Run(int argc, char** argv) {
   const std::vector<cv::String> out_names = {"logits", "value", "h_out", "c_out"};
   int differ = 0;
   double logit_err = 0, value_err = 0, seconds = 0;
+  SplitMix64 stream{sample_seed};
   for (size_t t = 0; t < steps.size(); ++t) {
     const RecordedStep& s = steps[t];
     if (s.episode_start) {  // a new episode starts from a zero state
@@ -265,7 +303,10 @@ int Run(int argc, char** argv) {
     value_err = std::max(value_err, std::abs(static_cast<double>(out[1].at<float>(0)) - s.value) /
                                         std::max(1.0, std::abs(static_cast<double>(s.value))));
     differ += action != s.action;
-    if (print) std::printf("step %zu: action %d (recorded %d), value %.5f\n", t, action, s.action, out[1].at<float>(0));
+    const int acted = argmax ? action : Sample(logits, n_actions, stream.NextUnit());
+    if (print)
+      std::printf("step %zu: acts %d, most probable %d (recorded %d), value %.5f\n", t, acted, action, s.action,
+                  out[1].at<float>(0));
     out[2].reshape(1, 1).copyTo(h);
     out[3].reshape(1, 1).copyTo(c);
   }
@@ -273,6 +314,8 @@ int Run(int argc, char** argv) {
               "value error %.2g; %.3f ms per step (OpenCV %s dnn, batch 1)\n",
               steps.size(), steps.size() - differ, differ, logit_err, value_err, 1e3 * seconds / steps.size(),
               CV_VERSION);
+  std::printf("onboard_policy: acted by %s\n", argmax ? "the most probable action (--argmax)"
+                                                       : ("sampling (--sample-seed " + std::to_string(sample_seed) + ")").c_str());
   if (differ > 0) throw Failure(std::to_string(differ) + " of " + std::to_string(steps.size()) + " actions differ from the recorded ones");
   return 0;
 }

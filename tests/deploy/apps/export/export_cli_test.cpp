@@ -73,6 +73,17 @@ TEST_F(ExportCliTest, ExportsAModelFolderThatTheOnboardExampleReplays) {
   const Outcome r = RunBinary({QS_ONBOARD_BINARY, onnx, episode});
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("40 steps, 40 actions as recorded, 0 differ"), std::string::npos) << r.out;
+  // It acts as the headline results do, sampled with a seeded stream; argmax one flag away. The
+  // sampled actions are the seed's alone: the same seed, the same actions.
+  EXPECT_NE(r.out.find("acted by sampling (--sample-seed 1)"), std::string::npos) << r.out;
+  const Outcome a = RunBinary({QS_ONBOARD_BINARY, onnx, episode, "--argmax"});
+  EXPECT_EQ(a.code, 0) << a.out;
+  EXPECT_NE(a.out.find("acted by the most probable action (--argmax)"), std::string::npos) << a.out;
+  const Outcome p1 = RunBinary({QS_ONBOARD_BINARY, onnx, episode, "--print", "--sample-seed", "5"});
+  const Outcome p2 = RunBinary({QS_ONBOARD_BINARY, onnx, episode, "--print", "--sample-seed", "5"});
+  auto steps_of = [](const std::string& out) { return out.substr(0, out.find("onboard_policy:")); };  // no timings
+  EXPECT_EQ(steps_of(p1.out), steps_of(p2.out));
+  EXPECT_NE(p1.out.find("step 39: acts "), std::string::npos) << p1.out;
 
   // The example's check is not vacuous: recorded actions it does not reproduce fail it.
   std::ifstream in(episode + "/steps.csv");
