@@ -22,8 +22,10 @@
 #include <vector>
 
 #include "actor/env/search_env.h"
+#include "common/cli.h"
 #include "common/config/scenario.h"
 #include "common/config/text_config.h"
+#include "common/logging.h"
 #include "common/random.h"
 #include "deploy/apps/bench/benches.h"
 #include "deploy/apps/bench/report.h"
@@ -41,22 +43,24 @@ long ResidentBytes() {
 }  // namespace
 
 int RunEnvBench(const std::vector<std::string>& args) {
-  std::string scenario = "multi-room";
-  int reps = 5, steps = 2048, num_envs = 32;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto value = [&](const char* flag) -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError(std::string(flag) + ": missing value");
-      return args[++i];
-    };
-    if (args[i] == "--scenario") scenario = value("--scenario");
-    else if (args[i] == "--reps") reps = std::stoi(value("--reps"));
-    else if (args[i] == "--env-steps") steps = std::stoi(value("--env-steps"));
-    else if (args[i] == "--envs") num_envs = std::stoi(value("--envs"));
-    else if (args[i] == "--help") {
-      std::printf("qs-bench env [--scenario NAME] [--reps N] [--env-steps N] [--envs N]\n");
-      return 0;
-    } else throw ConfigError("unknown flag " + args[i]);
+  std::vector<std::string> argv_s{"qs-bench env"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  CommandLine cli("qs-bench env", "Bare depth rendering against full SearchEnv steps, one core, in the same run.");
+  cli.AddFlag("--scenario", "NAME", "single-room | multi-room | varying-doorway", "multi-room");
+  cli.AddFlag("--reps", "N", "repetitions of each measurement", "5");
+  cli.AddFlag("--env-steps", "N", "env steps per repetition", "2048");
+  cli.AddFlag("--envs", "N", "envs built for the memory figure", "32");
+  cli.AddLogLevelFlag();
+  cli.Parse(static_cast<int>(argv.size()), argv.data());
+  if (cli.help()) {
+    std::printf("%s", cli.Usage().c_str());
+    return 0;
   }
+  SetupLogging("qs-bench", cli.Get("--log-level"));
+  const std::string scenario = cli.Get("--scenario");
+  const int reps = cli.GetInt("--reps"), steps = cli.GetInt("--env-steps"), num_envs = cli.GetInt("--envs");
   RequireRange("--reps", reps, 1, 1000);
   RequireRange("--env-steps", steps, 16, 10000000);
   RequireRange("--envs", num_envs, 1, 4096);

@@ -38,10 +38,12 @@
 #include <string>
 #include <vector>
 
+#include "common/cli.h"
 #include "common/config/text_config.h"
+#include "common/logging.h"
 #include "common/nn/gemm.h"
-#include "common/nn/precision.h"
 #include "common/nn/policy_net.h"
+#include "common/nn/precision.h"
 #include "common/random.h"
 #include "deploy/apps/bench/benches.h"
 #include "deploy/apps/bench/peak_loop.h"
@@ -168,31 +170,33 @@ UpdateMemory MeasureUpdateMemory(nn::Precision precision) {
 }  // namespace
 
 int RunNnBench(const std::vector<std::string>& args) {
-  int reps = 5, act_calls = 20;
-  bool torch = true, memory = true, peak = true;
+  std::vector<std::string> argv_s{"qs-bench nn"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  CommandLine cli("qs-bench nn", "The policy network's forward, backward and PPO update, against the PyTorch twin of it.");
+  cli.AddFlag("--reps", "N", "repetitions of each measurement", "5");
+  cli.AddFlag("--act-calls", "N", "Act calls per repetition", "20");
+  cli.AddFlag("--precision", "P", "fp32 | bf16 | both (unless given: both where the CPU has AVX512_BF16, else fp32)");
+  cli.AddSwitch("--no-torch", "skip the PyTorch baseline");
+  cli.AddSwitch("--no-memory", "skip the peak-memory figures");
+  cli.AddSwitch("--no-peak", "skip the peak-FLOP/s loop");
+  cli.AddFlag("--python", "PATH", "the interpreter of the PyTorch baseline", "/usr/bin/python3");
   // The PyTorch twin lives with the reference network it measures (tests/reference); its place in
   // the source tree is fixed at build time, so qs-bench runs from any folder.
-  std::string python = "/usr/bin/python3", script = QS_TORCH_BENCH_SCRIPT;
-  std::string precision = nn::CpuHasBf16() ? "both" : "fp32";
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto value = [&](const char* flag) -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError(std::string(flag) + ": missing value");
-      return args[++i];
-    };
-    if (args[i] == "--reps") reps = std::stoi(value("--reps"));
-    else if (args[i] == "--act-calls") act_calls = std::stoi(value("--act-calls"));
-    else if (args[i] == "--precision") precision = value("--precision");
-    else if (args[i] == "--no-torch") torch = false;
-    else if (args[i] == "--no-memory") memory = false;
-    else if (args[i] == "--no-peak") peak = false;
-    else if (args[i] == "--python") python = value("--python");
-    else if (args[i] == "--torch-script") script = value("--torch-script");
-    else if (args[i] == "--help") {
-      std::printf("qs-bench nn [--reps N] [--act-calls N] [--precision fp32|bf16|both] [--no-torch] [--no-memory] "
-                  "[--no-peak] [--python PATH] [--torch-script PATH]\n");
-      return 0;
-    } else throw ConfigError("unknown flag " + args[i]);
+  cli.AddFlag("--torch-script", "PATH", "the PyTorch baseline's script (unless given: the source tree's tests/reference/bench_torch.py)");
+  cli.AddLogLevelFlag();
+  cli.Parse(static_cast<int>(argv.size()), argv.data());
+  if (cli.help()) {
+    std::printf("%s", cli.Usage().c_str());
+    return 0;
   }
+  SetupLogging("qs-bench", cli.Get("--log-level"));
+  const int reps = cli.GetInt("--reps"), act_calls = cli.GetInt("--act-calls");
+  const bool torch = !cli.GetSwitch("--no-torch"), memory = !cli.GetSwitch("--no-memory"), peak = !cli.GetSwitch("--no-peak");
+  const std::string python = cli.Get("--python");
+  const std::string script = cli.Has("--torch-script") ? cli.Get("--torch-script") : std::string(QS_TORCH_BENCH_SCRIPT);
+  const std::string precision = cli.Has("--precision") ? cli.Get("--precision") : (nn::CpuHasBf16() ? "both" : "fp32");
   RequireRange("--reps", reps, 1, 1000);
   RequireRange("--act-calls", act_calls, 1, 100000);
   std::vector<nn::Precision> precisions;
