@@ -6,8 +6,12 @@
 #   * a preset whose run folder (runs/<run>/) has a checkpoint continues it (qs-train --resume);
 #   * otherwise, a preset whose results folder holds the state saved when it was stopped
 #     (weights.pb, config.pbtxt, metrics.jsonl) continues from it (qs-train --warm-start): this is
-#     how a campaign goes on on a fresh machine from a committed results folder;
+#     how a campaign goes on on a fresh machine from a results folder kept elsewhere;
 #   * otherwise it starts fresh.
+# A results folder that holds files tracked by git (a committed study such as models/ablations)
+# is refused before anything starts: its rows are done, so the campaign would reproduce nothing,
+# and it would write into the committed files. Give a fresh folder (runs/ablations); to go on
+# from a committed folder's saved state, copy it to a fresh folder first.
 # Stopping it (Ctrl-C, or SIGTERM: a campaign started with nohup or & ignores SIGINT) stops the
 # training gracefully and saves that state first.
 #
@@ -42,6 +46,13 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ -n "$out" ] || { echo "campaign: --out DIR is required" >&2; exit 2; }
+# The repository is two levels above this script; the check applies where it is a git checkout.
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd -P)
+if command -v git >/dev/null 2>&1 && [ "$(git -C "$root" rev-parse --show-toplevel 2>/dev/null)" = "$root" ] &&
+   git -C "$root" ls-files --error-unmatch -- "$(realpath -m -- "$out")" >/dev/null 2>&1; then
+  echo "campaign: $out holds files tracked by git (a committed study); choose a fresh folder, e.g. runs/ablations" >&2
+  exit 1
+fi
 [ ${#presets[@]} -gt 0 ] || { echo "campaign: no presets given" >&2; exit 2; }
 [[ "$budget" =~ ^[1-9][0-9]*$ ]] || { echo "campaign: --budget must be a positive integer, not '$budget'" >&2; exit 2; }
 [[ "$episodes" =~ ^[1-9][0-9]*$ ]] || { echo "campaign: --episodes must be a positive integer, not '$episodes'" >&2; exit 2; }

@@ -2,7 +2,9 @@
 # deploy/workflows/campaign.sh with real processes on two tiny presets (loopback DDS): a campaign trains and
 # evaluates every preset into one results folder; run again, it skips what is done; stopped with
 # SIGTERM, it saves the interrupted preset's state, and with the run folders gone (a fresh machine
-# with only the results folder) it goes on from that state by warm start to the budget.
+# with only the results folder) it goes on from that state by warm start to the budget. A results
+# folder that holds files tracked by git (the committed study, models/ablations) is refused before
+# anything starts, and nothing in it changes.
 #   campaign_test.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 src=$1 bin=$2
@@ -89,4 +91,20 @@ if campaign --out "$work/bad" "$work/missing.pbtxt" > "$work/bad.log" 2>&1; then
 grep -q "preset $work/missing.pbtxt does not exist" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear error"; }
 if campaign --out "$work/bad" --budget 12x "$work/base.pbtxt" > "$work/bad.log" 2>&1; then fail "a bad budget was accepted"; fi
 grep -q "budget must be a positive integer" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear budget error"; }
+
+# 5. The committed study as the results folder: refused with one line naming it, nothing trained,
+#    nothing in the folder written or changed.
+committed="$src/models/ablations"
+before=$(git -C "$src" status --porcelain --untracked-files=all -- models/ablations)
+touch "$work/marker"
+rc=0
+campaign --out "$committed" --budget 128 "$work/base.pbtxt" > "$work/committed.log" 2>&1 || rc=$?
+[ "$rc" -eq 1 ] || { cat "$work/committed.log"; fail "a campaign into $committed exits 1, not $rc"; }
+[ "$(wc -l < "$work/committed.log")" -eq 1 ] &&
+  grep -q "campaign: $committed holds files tracked by git.*choose a fresh folder, e.g. runs/ablations" "$work/committed.log" ||
+  { cat "$work/committed.log"; fail "unclear refusal of the committed study"; }
+[ "$(git -C "$src" status --porcelain --untracked-files=all -- models/ablations)" = "$before" ] ||
+  { git -C "$src" status --porcelain -- models/ablations; fail "the refused campaign changed models/ablations"; }
+[ -z "$(find "$committed" -newer "$work/marker" -print -quit)" ] || fail "the refused campaign wrote into $committed"
+[ ! -e "$work/runs/campaign-ablations-base" ] || fail "the refused campaign started training"
 echo "campaign test passed"
