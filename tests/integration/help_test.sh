@@ -26,11 +26,10 @@ done
 checked=0
 for b in qs-train qs-learner qs-actor qs-eval qs-monitor qs-render qs-export; do table "$bin/$b"; checked=$((checked + 1)); done
 for c in stats publish record render; do table "$bin/qs-replay" $c; checked=$((checked + 1)); done
-for c in codec env nn onnx train; do table "$bin/qs-bench" $c; checked=$((checked + 1)); done
+for c in codec env nn onnx train transport; do table "$bin/qs-bench" $c; checked=$((checked + 1)); done
 # Their own parsers: a usage, exit 0.
 help_of "$bin/qs-replay" > /dev/null
 help_of "$bin/qs-bench" > /dev/null
-help_of "$bin/qs-bench" transport > /dev/null  # its own parser: it also starts itself as the peer
 help_of "$bin/qs-keys" > /dev/null
 help_of "$bin/onboard_policy" > /dev/null
 # The shared names: one policy flag, one niceness flag, the env-step budget.
@@ -39,4 +38,4 @@ grep -q -- '--env-steps N' <<<"$(help_of "$bin/qs-train")" || fail "qs-train has
 grep -q -- '--seed S' <<<"$(help_of "$bin/qs-train")" || fail "qs-train has no --seed"
 for b in qs-eval qs-export; do grep -q -- '--policy P' <<<"$(help_of "$bin/$b")" || fail "$b has no --policy P"; done
 grep -q -- '--policy' <<<"$(help_of "$bin/qs-bench" codec)" || fail "qs-bench codec has no --policy"
-echo "help: $checked commands on the flag table, and qs-replay, qs-bench, qs-bench transport, qs-keys and onboard_policy, answer --help"
+echo "help: $checked commands on the flag table, and qs-replay, qs-bench, qs-keys and onboard_policy, answer --help"

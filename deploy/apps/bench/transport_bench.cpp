@@ -58,9 +58,12 @@
 #include <thread>
 #include <vector>
 
+#include "common/cli.h"
 #include "common/config/run_config.h"
 #include "common/config/text_config.h"
 #include "common/host.h"
+#include "common/io/temp_dir.h"              // --secure: the keystore's folder
+#include "common/logging.h"
 #include "common/rollout/obs_codec.h"
 #include "common/rollout/rollout_chunk.h"
 #include "common/transport/participant.h"
@@ -68,10 +71,9 @@
 #include "common/transport/transport_config.h"
 #include "common/transport/writer.h"
 #include "deploy/apps/bench/benches.h"
+#include "deploy/apps/bench/netns_lan.h"  // the namespace LAN of the multi-host tests, for --link-rate
 #include "deploy/apps/bench/report.h"
 #include "deploy/apps/bench/run_chunks.h"
-#include "deploy/apps/bench/netns_lan.h"  // the namespace LAN of the multi-host tests, for --link-rate
-#include "common/io/temp_dir.h"              // --secure: the keystore's folder
 
 extern char** environ;
 
@@ -300,7 +302,7 @@ Rate RunOurs(const Options& o, const std::string& run, const std::string& codec,
     std::vector<std::string> a{exe, "transport", "--role", role, "--run", run, "--domain",
                                std::to_string(o.domain), "--profile", o.profile, "--queue-depth",
                                std::to_string(o.queue_depth), "--seconds",
-                               std::to_string(o.seconds), "--steps", std::to_string(o.steps)};
+                               std::to_string(o.seconds), "--chunk-steps", std::to_string(o.steps)};
     if (secured) {
       a.insert(a.end(), {"--keystore", o.keystore, "--identity", std::string(role) == "writer" ? "actor-0" : "learner"});
     }
@@ -399,53 +401,58 @@ long ReadSysctl(const char* path) {
 }  // namespace
 
 int RunTransportBench(const std::vector<std::string>& args) {
-  Options o;
-  o.domain = 200 + static_cast<uint32_t>(getpid()) % 30;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto value = [&](const char* flag) -> std::string {
-      if (i + 1 >= args.size()) throw ConfigError(std::string(flag) + ": missing value");
-      return args[++i];
-    };
-    if (args[i] == "--size") o.size = std::stol(value("--size"));
-    else if (args[i] == "--seconds") o.seconds = std::stod(value("--seconds"));
-    else if (args[i] == "--reps") o.reps = std::stoi(value("--reps"));
-    else if (args[i] == "--profile") o.profile = value("--profile");
-    else if (args[i] == "--queue-depth") o.queue_depth = std::stoi(value("--queue-depth"));
-    else if (args[i] == "--domain") o.domain = static_cast<uint32_t>(std::stoul(value("--domain")));
-    else if (args[i] == "--policy") o.policy = value("--policy");
-    else if (args[i] == "--codec") o.codec = value("--codec");
-    else if (args[i] == "--envs") o.envs = std::stoi(value("--envs"));
-    else if (args[i] == "--batches") o.batches = std::stoi(value("--batches"));
-    else if (args[i] == "--link-rate") o.link_rate = value("--link-rate");
-    else if (args[i] == "--peers") o.peers = value("--peers");
-    else if (args[i] == "--role") o.role = value("--role");
-    else if (args[i] == "--run") o.run = value("--run");
-    else if (args[i] == "--steps") o.steps = std::stoi(value("--steps"));
-    else if (args[i] == "--secure") o.secure = true;
-    else if (args[i] == "--keystore") o.keystore = value("--keystore");
-    else if (args[i] == "--identity") o.identity = value("--identity");
-    else if (args[i] == "--help") {
-      std::printf(
-          "qs-bench transport [--size BYTES] [--seconds S] [--reps N] [--profile P] [--domain D]\n"
-          "                   [--policy DIR [--codec none|zstd|both] [--envs K] [--batches N]] [--link-rate RATE]\n"
-          "                   [--secure]\n"
-          "  RolloutChunk throughput, one writer process to one reader process, beside ddsperf\n"
-          "  --size       chunk size: round(BYTES / 21168) steps of 3x84x84 observations (default 1354752)\n"
-          "  --seconds    measuring window per repetition (default 2)\n"
-          "  --reps       repetitions, alternating ours and ddsperf (default 5)\n"
-          "  --profile    transport.profile: local (default), multihost, env, a file or XML\n"
-          "  --domain     DDS domain id (default 200 + pid %% 30)\n"
-          "  --policy     a model folder (weights.pb, config.pbtxt): send the chunks of its real run, no ddsperf\n"
-          "  --codec      with --policy: none, zstd or both (default both)\n"
-          "  --envs       with --policy: envs of the collecting actor (default 8)\n"
-          "  --batches    with --policy: batches of seq_len steps collected (default 2)\n"
-          "  --link-rate  writer and reader on two network-namespace hosts, the writer's link shaped to RATE\n"
-          "               both ways (tc tbf, e.g. 1gbit; needs root); the multihost profile, no ddsperf\n"
-          "  --secure     also every codec with DDS Security (a temporary qs-keys keystore), alternating with\n"
-          "               the plain runs; the secured figures with their ratio to plain\n");
-      return 0;
-    } else throw ConfigError("unknown flag " + args[i]);
+  std::vector<std::string> argv_s{"qs-bench transport"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  CommandLine cli("qs-bench transport", "RolloutChunk throughput, one writer process to one reader process, beside ddsperf.");
+  cli.AddFlag("--size", "BYTES", "chunk size: round(BYTES / 21168) steps of 3x84x84 observations", "1354752");
+  cli.AddFlag("--seconds", "S", "measuring window per repetition", "2");
+  cli.AddFlag("--reps", "N", "repetitions, alternating ours and ddsperf", "5");
+  cli.AddFlag("--profile", "P", "transport.profile: local, multihost, env, a file or XML", "local");
+  cli.AddFlag("--domain", "D", "DDS domain id (unless given: 200 + pid % 30)");
+  cli.AddFlag("--queue-depth", "N", "transport.rollout_queue_depth", std::to_string(TransportConfig().rollout_queue_depth()));
+  cli.AddFlag("--policy", "DIR", "a model folder (weights.pb, config.pbtxt): send the chunks of its real run, no ddsperf");
+  cli.AddFlag("--codec", "C", "with --policy: none, zstd or both", "both");
+  cli.AddFlag("--envs", "K", "with --policy: envs of the collecting actor", "8");
+  cli.AddFlag("--batches", "N", "with --policy: batches of seq_len steps collected", "2");
+  cli.AddFlag("--link-rate", "RATE", "writer and reader on two network-namespace hosts, the writer's link shaped to RATE "
+              "both ways (tc tbf, e.g. 1gbit; needs root); the multihost profile, no ddsperf");
+  cli.AddSwitch("--secure", "also every codec with DDS Security (a temporary qs-keys keystore), alternating with the "
+                "plain runs; the secured figures with their ratio to plain");
+  // The writer and reader processes are this binary started again with these (not for users).
+  cli.AddFlag("--role", "R", "internal: writer | reader");
+  cli.AddFlag("--run", "NAME", "internal: the run id the two processes share");
+  cli.AddFlag("--chunk-steps", "N", "internal: steps per chunk");
+  cli.AddFlag("--peers", "LIST", "internal: unicast peers on the namespace LAN");
+  cli.AddFlag("--keystore", "DIR", "internal: the keystore of a secured run");
+  cli.AddFlag("--identity", "NAME", "internal: this process's identity in it");
+  cli.AddLogLevelFlag();
+  cli.Parse(static_cast<int>(argv.size()), argv.data());
+  if (cli.help()) {
+    std::printf("%s", cli.Usage().c_str());
+    return 0;
   }
+  SetupLogging("qs-bench", cli.Get("--log-level"));
+  Options o;
+  o.size = static_cast<long>(cli.GetU64("--size"));
+  o.seconds = cli.GetDouble("--seconds");
+  o.reps = cli.GetInt("--reps");
+  o.profile = cli.Get("--profile");
+  o.domain = cli.Has("--domain") ? static_cast<uint32_t>(cli.GetU64("--domain")) : 200 + static_cast<uint32_t>(getpid()) % 30;
+  o.queue_depth = cli.GetInt("--queue-depth");
+  if (cli.Has("--policy")) o.policy = cli.Get("--policy");
+  o.codec = cli.Get("--codec");
+  o.envs = cli.GetInt("--envs");
+  o.batches = cli.GetInt("--batches");
+  if (cli.Has("--link-rate")) o.link_rate = cli.Get("--link-rate");
+  o.secure = cli.GetSwitch("--secure");
+  if (cli.Has("--role")) o.role = cli.Get("--role");
+  if (cli.Has("--run")) o.run = cli.Get("--run");
+  if (cli.Has("--chunk-steps")) o.steps = cli.GetInt("--chunk-steps");
+  if (cli.Has("--peers")) o.peers = cli.Get("--peers");
+  if (cli.Has("--keystore")) o.keystore = cli.Get("--keystore");
+  if (cli.Has("--identity")) o.identity = cli.Get("--identity");
   RequireRange("--seconds", o.seconds, 0.2, 600.0);
   RequireRange("--reps", o.reps, 1, 1000);
   RequireRange("--size", o.size, 1L, 1L << 30);
