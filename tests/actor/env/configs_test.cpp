@@ -100,5 +100,40 @@ TEST(RunPresetsTest, ScenarioPresetsTrainTheShippedPoliciesNetwork) {
   }
 }
 
+// deploy/configs/thesis/ pins the thesis's recipe field by field, so that a change of the project's
+// defaults (a faster recipe) leaves them the thesis's: Table 4.1's PPO, fp32, no reward scaling.
+TEST(RunPresetsTest, ThesisPresetsPinTheRecipeOfTable41) {
+  for (const char* scenario : {"single-room", "multi-room", "varying-doorway"}) {
+    SCOPED_TRACE(scenario);
+    RunConfig cfg;
+    LoadConfigFile(std::string("deploy/configs/thesis/") + scenario + ".pbtxt", &cfg);
+    const PpoConfig& p = cfg.ppo();
+    for (const char* field : {"learning_rate", "learning_rate_late", "lr_drop_steps", "gamma", "gae_lambda",
+                              "clip_range", "n_epochs", "n_steps", "n_envs", "minibatch_size", "seq_len", "ent_coef",
+                              "vf_coef", "max_grad_norm", "normalize_advantage", "normalize_reward", "total_steps"}) {
+      EXPECT_TRUE(p.GetReflection()->HasField(p, p.GetDescriptor()->FindFieldByName(field))) << field << " not pinned";
+    }
+    EXPECT_FLOAT_EQ(p.learning_rate(), 2.5e-4f);
+    EXPECT_FLOAT_EQ(p.learning_rate_late(), 1.0e-4f);
+    EXPECT_EQ(p.lr_drop_steps(), 2500000);
+    EXPECT_FLOAT_EQ(p.gamma(), 0.99f);
+    EXPECT_FLOAT_EQ(p.gae_lambda(), 0.95f);
+    EXPECT_FLOAT_EQ(p.clip_range(), 0.2f);
+    EXPECT_EQ(p.n_epochs(), 2);
+    EXPECT_EQ(p.n_steps(), 512);
+    EXPECT_EQ(p.n_envs(), 16);
+    EXPECT_EQ(p.minibatch_size(), 1024);
+    EXPECT_EQ(p.seq_len(), 64);
+    EXPECT_FLOAT_EQ(p.ent_coef(), 0.01f);
+    EXPECT_FLOAT_EQ(p.vf_coef(), 0.5f);
+    EXPECT_FLOAT_EQ(p.max_grad_norm(), 0.5f);
+    EXPECT_TRUE(p.normalize_advantage());
+    EXPECT_FALSE(p.normalize_reward());
+    EXPECT_EQ(p.total_steps(), 10000000);
+    EXPECT_EQ(cfg.network().precision(), "fp32");
+    EXPECT_EQ(cfg.scenario().preset(), scenario);
+  }
+}
+
 }  // namespace
 }  // namespace qs
