@@ -252,8 +252,9 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   const std::vector<std::string> learner_args = {QS_LEARNER_BIN, "--config", (dir / "tiny.pbtxt").string(), "--runs-dir",
                                                  (dir / "runs").string(), "--checkpoint-every", "1"};
   pid_t learner = testing::Spawn(learner_args, (dir / "learner.log").string());
-  const pid_t actor = testing::Spawn({QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain", std::to_string(domain)},
-                                     (dir / "actor.log").string());
+  const std::vector<std::string> actor_args = {QS_ACTOR_BIN, "--run", run, "--envs", "2", "--domain",
+                                               std::to_string(domain)};
+  pid_t actor = testing::Spawn(actor_args, (dir / "actor.log").string());
   ASSERT_GE(wait_update(2, 60s).update(), 2u) << "no second update; see " << dir;
   kill(learner, SIGTERM);
   const int status1 = testing::WaitExit(learner, 30s);
@@ -279,6 +280,10 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   resume_args.push_back("--resume");
   resume_args.push_back("--env-steps");
   resume_args.push_back(std::to_string(64 * (v + 1)));  // exactly one more update
+  // No actor while the resumed learner publishes its first weights: weights are keep-last 1, so an
+  // update made before this reader takes them would replace the checkpoint's (seen on a loaded
+  // machine). The actor comes back once they are checked.
+  testing::Stop(actor);
   std::vector<Received<PolicyWeights>> drained;
   weights.TakeAvailable(&drained, 64);
   learner = testing::Spawn(resume_args, (dir / "learner2.log").string());
@@ -292,6 +297,7 @@ TEST(TrainOverDdsTest, LearnerResumesFromItsCheckpointAfterSigterm) {
   for (int i = 0; i < ckpt.weights().parameters_size(); ++i) {
     ASSERT_EQ(w.front().message.parameters(i), ckpt.weights().parameters(i)) << i;
   }
+  actor = testing::Spawn(actor_args, (dir / "actor2.log").string());
   const TrainingMetrics next = wait_update(v + 1, 60s);
   EXPECT_EQ(next.update(), v + 1);
   EXPECT_EQ(next.policy_version(), v + 1);

@@ -24,14 +24,15 @@ TEST(RunPresetsTest, EveryShippedPresetLoadsAndRuns) {
     // Every section and the rules between them, as every binary checks it.
     ASSERT_NO_THROW(ValidateRunConfig(cfg)) << entry.path();
     const ScenarioConfig sc = ResolveScenario(cfg.scenario());
-    const bool ablation = entry.path().parent_path().filename() == "ablations";
-    EXPECT_EQ(cfg.run_id(), (ablation ? "ablation-" : "") + entry.path().stem().string())
-        << "run_id should match the file name";
+    // A preset in a folder is named after it too: ablations/no-depth is "ablation-no-depth".
+    const std::string folder = entry.path().parent_path().filename().string();
+    const std::string prefix = folder == "ablations" ? "ablation-" : folder == "thesis" ? "thesis-" : "";
+    EXPECT_EQ(cfg.run_id(), prefix + entry.path().stem().string()) << "run_id should match the file name";
     SearchEnv env(sc, cfg.env(), ObservationInputs::From(cfg.network()));
     env.Reset(cfg.seeds().eval_base());
     EXPECT_FALSE(env.Step(kYawLeft).info.invalid) << entry.path();
   }
-  EXPECT_EQ(found, 3 + 7);  // three scenarios, seven rows of the ablation study
+  EXPECT_EQ(found, 3 + 7 + 3);  // three scenarios, seven rows of the ablation study, the thesis's three
 }
 
 // Each ablation preset is the full policy's preset with exactly the one change its row names
