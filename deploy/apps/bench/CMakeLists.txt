@@ -1,5 +1,5 @@
 # qs-bench: benchmarks for both roles, JSON lines.
-add_executable(qs-bench main.cpp env_bench.cpp nn_bench.cpp peak_loop.cpp transport_bench.cpp train_bench.cpp
+add_executable(qs-bench main.cpp bench_cli.cpp env_bench.cpp nn_bench.cpp peak_loop.cpp transport_bench.cpp train_bench.cpp
                         codec_bench.cpp run_chunks.cpp onnx_bench.cpp)
 target_include_directories(qs-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(qs-bench PRIVATE qs_actor_service qs_learner qs_export)  # qs_export: qs-bench onnx

@@ -25,12 +25,12 @@
 #include <vector>
 
 #include "common/cli.h"
-#include "common/logging.h"
 #include "common/config/run_config.h"
 #include "common/config/text_config.h"
 #include "common/nn/policy_net.h"
 #include "common/random.h"
 #include "common/rollout/rollout_chunk.h"
+#include "deploy/apps/bench/bench_cli.h"
 #include "deploy/apps/bench/benches.h"
 #include "deploy/apps/bench/random_batch.h"
 #include "deploy/apps/bench/report.h"
@@ -40,10 +40,6 @@
 namespace qs::bench {
 
 int RunCodecBench(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{"qs-bench codec"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
   CommandLine cli("qs-bench codec", "Raw against zstd chunks of a real run: bytes per env step, encode and decode cost.");
   cli.AddRunConfigFlags();
   cli.AddFlag("--policy", "FILE", "policy weights that act (PolicyWeights; unless given: the initialised network)");
@@ -52,13 +48,7 @@ int RunCodecBench(const std::vector<std::string>& args) {
   cli.AddFlag("--level", "L", "zstd level (default: the config's transport.zstd_level)");
   cli.AddFlag("--reps", "R", "passes over the chunks for the encode and decode timings", "3");
   cli.AddSwitch("--no-update", "skip the learner's update (the decode share is then not reported)");
-  cli.AddLogLevelFlag();
-  cli.Parse(static_cast<int>(argv.size()), argv.data());
-  if (cli.help()) {
-    std::printf("%s", cli.Usage().c_str());
-    return 0;
-  }
-  SetupLogging("qs-bench", cli.Get("--log-level"));
+  if (!ParseSubcommand(&cli, args)) return 0;
   const int envs = cli.GetInt("--envs"), batches = cli.GetInt("--batches"), reps = cli.GetInt("--reps");
   RequireRange("--envs", envs, 1, 256);
   RequireRange("--batches", batches, 1, 1000);

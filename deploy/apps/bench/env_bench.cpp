@@ -25,8 +25,8 @@
 #include "common/cli.h"
 #include "common/config/scenario.h"
 #include "common/config/text_config.h"
-#include "common/logging.h"
 #include "common/random.h"
+#include "deploy/apps/bench/bench_cli.h"
 #include "deploy/apps/bench/benches.h"
 #include "deploy/apps/bench/report.h"
 
@@ -43,22 +43,12 @@ long ResidentBytes() {
 }  // namespace
 
 int RunEnvBench(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{"qs-bench env"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
   CommandLine cli("qs-bench env", "Bare depth rendering against full SearchEnv steps, one core, in the same run.");
   cli.AddFlag("--scenario", "NAME", "single-room | multi-room | varying-doorway", "multi-room");
   cli.AddFlag("--reps", "N", "repetitions of each measurement", "5");
   cli.AddFlag("--env-steps", "N", "env steps per repetition", "2048");
   cli.AddFlag("--envs", "N", "envs built for the memory figure", "32");
-  cli.AddLogLevelFlag();
-  cli.Parse(static_cast<int>(argv.size()), argv.data());
-  if (cli.help()) {
-    std::printf("%s", cli.Usage().c_str());
-    return 0;
-  }
-  SetupLogging("qs-bench", cli.Get("--log-level"));
+  if (!ParseSubcommand(&cli, args)) return 0;
   const std::string scenario = cli.Get("--scenario");
   const int reps = cli.GetInt("--reps"), steps = cli.GetInt("--env-steps"), num_envs = cli.GetInt("--envs");
   RequireRange("--reps", reps, 1, 1000);

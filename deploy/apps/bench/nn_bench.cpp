@@ -40,11 +40,11 @@
 
 #include "common/cli.h"
 #include "common/config/text_config.h"
-#include "common/logging.h"
 #include "common/nn/gemm.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/precision.h"
 #include "common/random.h"
+#include "deploy/apps/bench/bench_cli.h"
 #include "deploy/apps/bench/benches.h"
 #include "deploy/apps/bench/peak_loop.h"
 #include "deploy/apps/bench/random_batch.h"
@@ -170,10 +170,6 @@ UpdateMemory MeasureUpdateMemory(nn::Precision precision) {
 }  // namespace
 
 int RunNnBench(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{"qs-bench nn"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
   CommandLine cli("qs-bench nn", "The policy network's forward, backward and PPO update, against the PyTorch twin of it.");
   cli.AddFlag("--reps", "N", "repetitions of each measurement", "5");
   cli.AddFlag("--act-calls", "N", "Act calls per repetition", "20");
@@ -185,13 +181,7 @@ int RunNnBench(const std::vector<std::string>& args) {
   // The PyTorch twin lives with the reference network it measures (tests/reference); its place in
   // the source tree is fixed at build time, so qs-bench runs from any folder.
   cli.AddFlag("--torch-script", "PATH", "the PyTorch baseline's script (unless given: the source tree's tests/reference/bench_torch.py)");
-  cli.AddLogLevelFlag();
-  cli.Parse(static_cast<int>(argv.size()), argv.data());
-  if (cli.help()) {
-    std::printf("%s", cli.Usage().c_str());
-    return 0;
-  }
-  SetupLogging("qs-bench", cli.Get("--log-level"));
+  if (!ParseSubcommand(&cli, args)) return 0;
   const int reps = cli.GetInt("--reps"), act_calls = cli.GetInt("--act-calls");
   const bool torch = !cli.GetSwitch("--no-torch"), memory = !cli.GetSwitch("--no-memory"), peak = !cli.GetSwitch("--no-peak");
   const std::string python = cli.Get("--python");

@@ -23,10 +23,10 @@
 #include <vector>
 
 #include "common/cli.h"
-#include "common/logging.h"
 #include "common/config/run_config.h"
 #include "common/config/text_config.h"
 #include "common/nn/weights_io.h"
+#include "deploy/apps/bench/bench_cli.h"
 #include "deploy/apps/bench/benches.h"
 #include "deploy/apps/bench/report.h"
 #include "deploy/apps/export/opencv_policy.h"
@@ -36,10 +36,6 @@
 namespace qs::bench {
 
 int RunOnnxBench(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{"qs-bench onnx"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
   CommandLine cli("qs-bench onnx", "Batch-1 latency of an exported policy: OpenCV dnn against PolicyNet::Act.");
   cli.AddFlag("--policy", "P", "a model folder (weights.pb + config.pbtxt), or a weights file with --config for its network", "models/multi-room");
   cli.AddFlag("--weight-format", "F", "fixed16 | fp32 Gemm weights in the exported model", "fixed16");
@@ -47,13 +43,7 @@ int RunOnnxBench(const std::vector<std::string>& args) {
   cli.AddFlag("--reps", "R", "repetitions of each runtime", "5");
   cli.AddFlag("--threads", "T", "threads of each runtime", "1");
   cli.AddRunConfigFlags();
-  cli.AddLogLevelFlag();
-  cli.Parse(static_cast<int>(argv.size()), argv.data());
-  if (cli.help()) {
-    std::printf("%s", cli.Usage().c_str());
-    return 0;
-  }
-  SetupLogging("qs-bench", cli.Get("--log-level"));
+  if (!ParseSubcommand(&cli, args)) return 0;
   const int steps = cli.GetInt("--episode-steps"), reps = cli.GetInt("--reps"), threads = cli.GetInt("--threads");
   RequireRange("--episode-steps", steps, 1, 100000);
   RequireRange("--reps", reps, 1, 100);

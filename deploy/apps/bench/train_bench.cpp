@@ -54,12 +54,12 @@
 #include "common/cli.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
-#include "common/logging.h"
 #include "common/host.h"
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
 #include "common/process.h"
 #include "common/random.h"
+#include "deploy/apps/bench/bench_cli.h"
 #include "deploy/apps/bench/benches.h"
 #include "deploy/apps/bench/random_batch.h"
 #include "deploy/apps/bench/report.h"
@@ -82,10 +82,6 @@ int RunChild(const std::vector<std::string>& argv, const std::string& log_path) 
 }  // namespace
 
 int RunTrainBench(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{"qs-bench train"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
   CommandLine cli("qs-bench train", "End-to-end env steps/s of qs-train (learner + N actors), beside each component's rate.");
   cli.AddRunConfigFlags();
   cli.AddFlag("--actors", "N", "actor processes", "2");
@@ -99,13 +95,7 @@ int RunTrainBench(const std::vector<std::string>& args) {
   cli.AddFlag("--e2e-reps", "N", "with --secure, --bf16 or --link-rate: end-to-end runs of each kind", "3");
   cli.AddFlag("--link-rate", "RATE",
               "also end to end across namespace hosts, each actor host's link shaped to RATE (e.g. 1gbit; root)");
-  cli.AddLogLevelFlag();
-  cli.Parse(static_cast<int>(argv.size()), argv.data());
-  if (cli.help()) {
-    std::printf("%s", cli.Usage().c_str());
-    return 0;
-  }
-  SetupLogging("qs-bench", cli.Get("--log-level"));
+  if (!ParseSubcommand(&cli, args)) return 0;
   const int actors = cli.GetInt("--actors"), envs = cli.GetInt("--envs"), updates = cli.GetInt("--updates"),
             reps = cli.GetInt("--reps");
   RequireRange("--actors", actors, 1, 64);

@@ -63,13 +63,13 @@
 #include "common/config/text_config.h"
 #include "common/host.h"
 #include "common/io/temp_dir.h"              // --secure: the keystore's folder
-#include "common/logging.h"
 #include "common/rollout/obs_codec.h"
 #include "common/rollout/rollout_chunk.h"
 #include "common/transport/participant.h"
 #include "common/transport/reader.h"
 #include "common/transport/transport_config.h"
 #include "common/transport/writer.h"
+#include "deploy/apps/bench/bench_cli.h"
 #include "deploy/apps/bench/benches.h"
 #include "deploy/apps/bench/netns_lan.h"  // the namespace LAN of the multi-host tests, for --link-rate
 #include "deploy/apps/bench/report.h"
@@ -401,10 +401,6 @@ long ReadSysctl(const char* path) {
 }  // namespace
 
 int RunTransportBench(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{"qs-bench transport"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
   CommandLine cli("qs-bench transport", "RolloutChunk throughput, one writer process to one reader process, beside ddsperf.");
   cli.AddFlag("--size", "BYTES", "chunk size: round(BYTES / 21168) steps of 3x84x84 observations", "1354752");
   cli.AddFlag("--seconds", "S", "measuring window per repetition", "2");
@@ -427,13 +423,7 @@ int RunTransportBench(const std::vector<std::string>& args) {
   cli.AddFlag("--peers", "LIST", "internal: unicast peers on the namespace LAN");
   cli.AddFlag("--keystore", "DIR", "internal: the keystore of a secured run");
   cli.AddFlag("--identity", "NAME", "internal: this process's identity in it");
-  cli.AddLogLevelFlag();
-  cli.Parse(static_cast<int>(argv.size()), argv.data());
-  if (cli.help()) {
-    std::printf("%s", cli.Usage().c_str());
-    return 0;
-  }
-  SetupLogging("qs-bench", cli.Get("--log-level"));
+  if (!ParseSubcommand(&cli, args)) return 0;
   Options o;
   o.size = static_cast<long>(cli.GetU64("--size"));
   o.seconds = cli.GetDouble("--seconds");
