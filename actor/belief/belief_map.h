@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "actor/world/world.h"
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 
 namespace qs {
 

@@ -23,7 +23,7 @@
 
 #include "actor/belief/belief_map.h"
 #include "actor/world/world.h"
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 
 namespace qs {
 

@@ -15,7 +15,7 @@
 #include "actor/belief/belief_map.h"
 #include "actor/sim/depth_camera.h"
 #include "common/random.h"
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 
 namespace qs {
 

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "actor/env/env.h"
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 #include "common/thread_pool.h"
 
 namespace qs {

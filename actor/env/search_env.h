@@ -24,7 +24,7 @@
 #include "actor/sim/embree_scene.h"
 #include "actor/world/world.h"
 #include "common/random.h"
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 
 namespace qs {
 

@@ -13,7 +13,7 @@
 
 #include "actor/world/world.h"
 #include "common/random.h"
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 
 namespace qs {
 

@@ -19,7 +19,7 @@
 #include <string>
 
 #include "actor/world/world.h"
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 
 namespace qs {
 

@@ -1,9 +1,9 @@
-// Validation of the env section of a run config (proto/config.proto EnvConfig): what SearchEnv,
+// Validation of the env section of a run config (proto/env_config.proto, EnvConfig): what SearchEnv,
 // its camera, belief map and egocentric maps require of their fields. In common so that the
 // learner checks what its actors will build without linking the actor library.
 #pragma once
 
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 
 namespace qs {
 

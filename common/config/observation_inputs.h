@@ -3,7 +3,7 @@
 // the actors render only those images, and chunks carry only those planes.
 #pragma once
 
-#include "proto/config.pb.h"
+#include "proto/network_config.pb.h"
 
 namespace qs {
 

@@ -1,8 +1,8 @@
-// Validation of the ppo section of a run config (proto/config.proto PpoConfig). In common because
+// Validation of the ppo section of a run config (proto/ppo_config.proto). In common because
 // actors check a learner's run config too (the rollout shape follows from it).
 #pragma once
 
-#include "proto/config.pb.h"
+#include "proto/ppo_config.pb.h"
 
 namespace qs {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
 
 namespace qs {
 

@@ -1,7 +1,7 @@
-// Validation of the storage section of a run config (proto/config.proto StorageConfig).
+// Validation of the storage section of a run config (proto/storage_config.proto).
 #pragma once
 
-#include "proto/config.pb.h"
+#include "proto/storage_config.pb.h"
 
 namespace qs {
 

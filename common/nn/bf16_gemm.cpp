@@ -18,8 +18,6 @@ namespace qs::nn {
 
 namespace {
 
-thread_local GemmMode t_mode;
-
 uint16_t RoundOne(float f) {
   uint32_t u;
   std::memcpy(&u, &f, sizeof u);
@@ -56,9 +54,8 @@ struct Bf16Mat {
   int64_t row_stride, col_stride;
 };
 
-Bf16Mat ToBf16(const MatRef& m, AlignedVector<uint16_t>& scratch) {
+Bf16Mat ToBf16(const MatRef& m, const Bf16Params* p, AlignedVector<uint16_t>& scratch) {
   const int64_t span = (m.rows - 1) * m.row_stride + (m.cols - 1) * m.col_stride + 1;  // elements spanned
-  const Bf16Params* p = t_mode.params;
   if (p && m.data >= p->fp32 && m.data + span <= p->fp32 + p->size)
     return {p->bf16 + (m.data - p->fp32), m.row_stride, m.col_stride};
   uint16_t* out = Reserve(scratch, span);
@@ -164,18 +161,14 @@ void RunBlock(float* c, int64_t ldc, const Bf16Mat& a, const Bf16Mat& b, int64_t
 
 }  // namespace
 
-GemmMode CurrentGemmMode() { return t_mode; }
-
-ScopedGemmMode::ScopedGemmMode(GemmMode mode) : saved_(t_mode) { t_mode = mode; }
-ScopedGemmMode::~ScopedGemmMode() { t_mode = saved_; }
-
 void RoundToBf16(const float* x, int64_t n, uint16_t* y) {
   static const bool vector = CpuHasBf16();
   int64_t i = vector ? RoundAvx512Bf16(x, n, y) : 0;
   for (; i < n; ++i) y[i] = RoundOne(x[i]);
 }
 
-void GemmBf16(const OutRef& c, const MatRef& a, const MatRef& b, bool accumulate, bool serial) {
+void GemmBf16(const OutRef& c, const MatRef& a, const MatRef& b, bool accumulate, bool serial,
+              const Bf16Params* params) {
   const int64_t m = c.rows, n = c.cols, k = a.cols;
   if (a.rows != m || b.rows != k || b.cols != n)
     throw std::invalid_argument("GemmBf16: [" + std::to_string(m) + ", " + std::to_string(n) + "] = [" +
@@ -188,7 +181,7 @@ void GemmBf16(const OutRef& c, const MatRef& a, const MatRef& b, bool accumulate
     return;
   }
   thread_local AlignedVector<uint16_t> a_scratch, b_scratch;
-  const Bf16Mat A = ToBf16(a, a_scratch), B = ToBf16(b, b_scratch);
+  const Bf16Mat A = ToBf16(a, params, a_scratch), B = ToBf16(b, params, b_scratch);
 
   SplitProduct(
       m, n, k, serial, [&] { RunBlock(c.data, c.ld, A, B, m, n, k, accumulate); },

@@ -2,44 +2,17 @@
 // product summed in fp32, by oneDNN's matmul (its brgemm kernels for AVX512_BF16); docs/network.md,
 // "Precision", says why oneDNN and what the error bounds are.
 //
-// Which products run in bf16 is a per-thread mode that the network sets for the length of a call
-// (ScopedGemmMode); Gemm() and GemmSerial() (common/nn/gemm.h) then come here instead of Eigen.
-// The mode is thread-local, so a parallel region whose threads call Gemm() installs its creator's
-// mode in each of them: CurrentGemmMode() before the region, a ScopedGemmMode inside.
-// A mode may name a bf16 copy of the parameters (PolicyNet keeps one, rounded once per change):
-// an operand that lies inside the fp32 parameters is then read from the copy, not rounded again.
+// Gemm() and GemmSerial() (common/nn/gemm.h) come here for a float product whose GemmMode
+// (common/nn/gemm_mode.h) says bf16. A mode may name a bf16 copy of the parameters (PolicyNet
+// keeps one, rounded once per change): an operand that lies inside the fp32 parameters is then
+// read from the copy, not rounded again.
 #pragma once
 
 #include <cstdint>
 
+#include "common/nn/gemm_mode.h"
+
 namespace qs::nn {
-
-// Parameters [size] in fp32 and their bf16 copy, element for element.
-struct Bf16Params {
-  const float* fp32 = nullptr;
-  const uint16_t* bf16 = nullptr;
-  int64_t size = 0;
-};
-
-struct GemmMode {
-  bool bf16 = false;
-  const Bf16Params* params = nullptr;  // null: every operand is rounded where it is used
-};
-
-// The calling thread's mode (fp32 unless a ScopedGemmMode says otherwise).
-GemmMode CurrentGemmMode();
-
-// Sets the calling thread's mode until destruction, then restores the previous one.
-class ScopedGemmMode {
- public:
-  explicit ScopedGemmMode(GemmMode mode);
-  ~ScopedGemmMode();
-  ScopedGemmMode(const ScopedGemmMode&) = delete;
-  ScopedGemmMode& operator=(const ScopedGemmMode&) = delete;
-
- private:
-  GemmMode saved_;
-};
 
 // A strided fp32 matrix: element (i, j) at data[i * row_stride + j * col_stride], strides >= 0.
 struct MatRef {
@@ -55,7 +28,9 @@ struct OutRef {
 // c = a·b, or c += a·b when accumulate; a [m, k], b [k, n], c [m, n]. Splits across OpenMP threads
 // as Gemm() does (above kParallelWork multiply-adds, outside parallel regions) unless serial.
 // std::invalid_argument on mismatched shapes.
-void GemmBf16(const OutRef& c, const MatRef& a, const MatRef& b, bool accumulate, bool serial);
+// params: the parameters' bf16 copy (GemmMode::params), or null to round every operand.
+void GemmBf16(const OutRef& c, const MatRef& a, const MatRef& b, bool accumulate, bool serial,
+              const Bf16Params* params);
 
 // y[i] = x[i] rounded to bf16: nearest, ties to even; NaN stays a (quiet) NaN; fp32 subnormals
 // become zero of the same sign, as the AVX512_BF16 conversion does. Vectorised where the CPU has

@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "common/nn/bf16_gemm.h"
-
 #include "common/nn/gemm.h"
 #include "common/nn/tensor.h"
 
@@ -68,10 +67,8 @@ int ForChunks(int64_t chunks, double work, Body&& body) {
     return 1;
   }
   const int threads = static_cast<int>(std::min<int64_t>(omp_get_max_threads(), chunks));
-  const GemmMode mode = CurrentGemmMode();  // thread-local: each thread of the region takes the caller's
 #pragma omp parallel num_threads(threads)
   {
-    const ScopedGemmMode same_mode(mode);
     const int tid = omp_get_thread_num();
 #pragma omp for schedule(static)
     for (int64_t c = 0; c < chunks; ++c) body(c, tid);
@@ -83,7 +80,7 @@ int ForChunks(int64_t chunks, double work, Body&& body) {
 
 template <typename T, typename TIn, typename TOut>
 void Conv2dForward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_stride, T in_scale, const T* w,
-                   const T* b, TOut* out) {
+                   const T* b, TOut* out, const LayerGemm& gemm) {
   constexpr bool kRoundOut = std::is_same_v<TOut, Bf16>;
   static_assert(kRoundOut ? std::is_same_v<T, float> : std::is_same_v<TOut, T>, "out is T, or Bf16 for float");
   const int64_t spc = SamplesPerChunk<T>(s), chunks = (n + spc - 1) / spc;
@@ -104,7 +101,7 @@ void Conv2dForward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_st
       y = chunk_out;
     }
     auto Y = Mat(y, rows, s.out_c);                  // [count * OH * OW, OC]
-    Gemm(Y, Mat(static_cast<const T*>(col), rows, P), W.transpose(), false);
+    Gemm(Y, Mat(static_cast<const T*>(col), rows, P), W.transpose(), false, gemm.data);
     Y.rowwise() += B;
     if constexpr (kRoundOut) RoundToBf16(y, rows * s.out_c, reinterpret_cast<uint16_t*>(chunk_out));
   });
@@ -112,7 +109,7 @@ void Conv2dForward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_st
 
 template <typename T, typename TIn>
 void Conv2dBackward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_stride, T in_scale, const T* w,
-                    const T* dout, T* dw, T* db, T* din) {
+                    const T* dout, T* dw, T* db, T* din, const LayerGemm& gemm) {
   const int64_t spc = SamplesPerChunk<T>(s), chunks = (n + spc - 1) / spc;
   const int64_t pix = s.out_h() * s.out_w(), P = s.patch(), OC = s.out_c;
   const auto W = Mat(w, OC, P);                      // [OC, P]
@@ -129,11 +126,11 @@ void Conv2dBackward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_s
     Im2Col(s, first, count, in, in_stride, in_scale, col);
     const auto dY = Mat(dout + first * pix * OC, rows, OC);  // [count * OH * OW, OC]
     T* pdw = partial.data() + tid * (OC * P + OC);
-    Gemm(Mat(pdw, OC, P), dY.transpose(), Mat(static_cast<const T*>(col), rows, P), true);
+    Gemm(Mat(pdw, OC, P), dY.transpose(), Mat(static_cast<const T*>(col), rows, P), true, gemm.weight_grad);
     Row(pdw + OC * P, OC) += dY.colwise().sum();
     if (din) {
       T* dcol = Reserve(dcol_buf, rows * P);         // [count * OH * OW, P]
-      Gemm(Mat(dcol, rows, P), dY, W, false);
+      Gemm(Mat(dcol, rows, P), dY, W, false, gemm.data);
       Col2Im(s, first, count, static_cast<const T*>(dcol), din, in_stride);
     }
   });
@@ -145,10 +142,11 @@ void Conv2dBackward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_s
 }
 
 #define QS_CONV2D_FORWARD(T, TIn, TOut) \
-  template void Conv2dForward<T, TIn, TOut>(const Conv2dShape&, int64_t, const TIn*, int64_t, T, const T*, const T*, TOut*);
+  template void Conv2dForward<T, TIn, TOut>(const Conv2dShape&, int64_t, const TIn*, int64_t, T, const T*, const T*, \
+                                            TOut*, const LayerGemm&);
 #define QS_CONV2D_BACKWARD(T, TIn)                                                                             \
   template void Conv2dBackward<T, TIn>(const Conv2dShape&, int64_t, const TIn*, int64_t, T, const T*, const T*, \
-                                       T*, T*, T*);
+                                       T*, T*, T*, const LayerGemm&);
 QS_CONV2D_FORWARD(float, float, float)
 QS_CONV2D_FORWARD(float, uint8_t, float)
 QS_CONV2D_FORWARD(double, double, double)

@@ -16,6 +16,8 @@
 
 #include <cstdint>
 
+#include "common/nn/gemm_mode.h"
+
 namespace qs::nn {
 
 struct Conv2dShape {
@@ -35,15 +37,16 @@ struct Conv2dShape {
 // T activations, or Bf16 activations in bf16 precision), multiplied by in_scale when read (1/255
 // turns uint8 into [0, 1]).
 // w [OC, K, K, IC], b [OC] -> out [N, OH, OW, OC] (overwritten); a Bf16 out is the T result
-// rounded to nearest even.
+// rounded to nearest even. The products in gemm.data.
 template <typename T, typename TIn, typename TOut>
 void Conv2dForward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_stride, T in_scale, const T* w,
-                   const T* b, TOut* out);
+                   const T* b, TOut* out, const LayerGemm& gemm);
 
 // dout [N, OH, OW, OC] -> dw [OC, K, K, IC] +=, db [OC] +=, and, unless din is null,
 // din [N, H, W, IC] += (sample i at din + i * in_stride). in, in_stride and in_scale as in the forward.
+// din's products in gemm.data, dw's in gemm.weight_grad.
 template <typename T, typename TIn>
 void Conv2dBackward(const Conv2dShape& s, int64_t n, const TIn* in, int64_t in_stride, T in_scale, const T* w,
-                    const T* dout, T* dw, T* db, T* din);
+                    const T* dout, T* dw, T* db, T* din, const LayerGemm& gemm);
 
 }  // namespace qs::nn

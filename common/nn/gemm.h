@@ -9,8 +9,10 @@
 // at the end, and everything else runs on the calling thread. The first use turns Eigen's internal
 // threading off for the process (Eigen::setNbThreads(1)); common/nn does all threading itself.
 // Inside an existing parallel region (a conv chunk, say) products always run single-threaded.
-// In a bf16 GemmMode (common/nn/bf16_gemm.h) the float products go to GemmBf16 instead, which
-// splits the same way; a and b are then maps or transposed maps, c a map.
+// Every product names its precision (GemmMode, common/nn/gemm_mode.h): in a bf16 mode a float
+// product goes to GemmBf16 (common/nn/bf16_gemm.h) instead, which splits the same way; a and b
+// are then maps or transposed maps, c a map. A double product is always fp64 (the gradient
+// checks' networks).
 #pragma once
 
 #include <omp.h>
@@ -21,6 +23,7 @@
 #include <type_traits>
 
 #include "common/nn/bf16_gemm.h"
+#include "common/nn/gemm_mode.h"
 
 namespace qs::nn {
 
@@ -71,12 +74,12 @@ OutRef OutOf(Eigen::Map<M, Options, S>& m) {
   return {m.data(), m.rows(), m.cols(), m.outerStride()};
 }
 
-// True when the product was done in bf16 (a float product in a bf16 GemmMode).
+// True when the product was done in bf16 (a float product in a bf16 mode).
 template <typename C, typename A, typename B>
-bool TryBf16(C& c, const A& a, const B& b, bool accumulate, bool serial) {
+bool TryBf16(C& c, const A& a, const B& b, bool accumulate, bool serial, const GemmMode& mode) {
   if constexpr (std::is_same_v<typename std::decay_t<C>::Scalar, float>) {
-    if (CurrentGemmMode().bf16) {
-      GemmBf16(OutOf(c), RefOf(a), RefOf(b), accumulate, serial);
+    if (mode.bf16) {
+      GemmBf16(OutOf(c), RefOf(a), RefOf(b), accumulate, serial, mode.params);
       return true;
     }
   }
@@ -89,18 +92,18 @@ bool TryBf16(C& c, const A& a, const B& b, bool accumulate, bool serial) {
 // per-step recurrence), where a thread hand-off per step would cost more than it saves on a
 // loaded machine.
 template <typename C, typename A, typename B>
-void GemmSerial(C&& c, const A& a, const B& b, bool accumulate) {
-  if (gemm_detail::TryBf16(c, a, b, accumulate, true)) return;
+void GemmSerial(C&& c, const A& a, const B& b, bool accumulate, const GemmMode& mode) {
+  if (gemm_detail::TryBf16(c, a, b, accumulate, true, mode)) return;
   UseExplicitThreading();
   if (accumulate) c.noalias() += a * b;
   else c.noalias() = a * b;
 }
 
 // c = a · b, or c += a · b when accumulate. a, b may be Eigen maps, transposes or blocks;
-// c a writable map or block.
+// c a writable map or block. mode: fp32 or bf16 (ignored for double).
 template <typename C, typename A, typename B>
-void Gemm(C&& c, const A& a, const B& b, bool accumulate) {
-  if (gemm_detail::TryBf16(c, a, b, accumulate, false)) return;
+void Gemm(C&& c, const A& a, const B& b, bool accumulate, const GemmMode& mode) {
+  if (gemm_detail::TryBf16(c, a, b, accumulate, false, mode)) return;
   UseExplicitThreading();
   auto run = [&](auto&& cc, const auto& aa, const auto& bb) {
     if (accumulate) cc.noalias() += aa * bb;

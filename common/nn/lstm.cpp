@@ -18,11 +18,12 @@ inline T Sigmoid(T x) {
 
 template <typename T>
 void LstmForward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, const uint8_t* starts, const T* h0,
-                 const T* c0, const T* w_ih, const T* w_hh, const T* b_ih, const T* b_hh, const LstmCache<T>& k) {
+                 const T* c0, const T* w_ih, const T* w_hh, const T* b_ih, const T* b_hh, const LstmCache<T>& k,
+                 const LayerGemm& gemm) {
   const int64_t H = s.hidden, G = 4 * H, N = steps * batch;
   // All input projections at once: gates [N, 4H] = x · W_ihᵀ + b_ih + b_hh.
   auto gates = Mat(k.gates, N, G);
-  Gemm(gates, Mat(x, N, s.in), Mat(w_ih, G, s.in).transpose(), false);
+  Gemm(gates, Mat(x, N, s.in), Mat(w_ih, G, s.in).transpose(), false, gemm.data);
   gates.rowwise() += Row(b_ih, G) + Row(b_hh, G);
   const auto Whh = Mat(w_hh, G, H);                                  // [4H, H]
   for (int64_t t = 0; t < steps; ++t) {
@@ -38,7 +39,7 @@ void LstmForward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, c
       }
     }
     T* g = k.gates + t * batch * G;                                  // [B, 4H]
-    GemmSerial(Mat(g, batch, G), Mat(static_cast<const T*>(hp), batch, H), Whh.transpose(), true);
+    GemmSerial(Mat(g, batch, G), Mat(static_cast<const T*>(hp), batch, H), Whh.transpose(), true, gemm.recurrent);
     T* c = k.c + t * batch * H;
     T* h = k.h + t * batch * H;
     for (int64_t b = 0; b < batch; ++b) {
@@ -60,7 +61,7 @@ void LstmForward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, c
 template <typename T>
 void LstmBackward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, const uint8_t* starts, const T* w_ih,
                   const T* w_hh, const LstmCache<T>& k, const T* dh, T* dgates, T* dx, T* dw_ih, T* dw_hh, T* db_ih,
-                  T* db_hh, T* dh0, T* dc0) {
+                  T* db_hh, T* dh0, T* dc0, const LayerGemm& gemm) {
   const int64_t H = s.hidden, G = 4 * H, N = steps * batch;
   const auto Whh = Mat(w_hh, G, H);                                  // [4H, H]
   // Gradients flowing from step t+1 into the state after step t.
@@ -88,7 +89,7 @@ void LstmBackward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, 
         dc_next[b * H + j] = keep * dct * f;
       }
     }
-    GemmSerial(Mat(dhp.data(), batch, H), Mat(static_cast<const T*>(dg), batch, G), Whh, false);
+    GemmSerial(Mat(dhp.data(), batch, H), Mat(static_cast<const T*>(dg), batch, G), Whh, false, gemm.recurrent);
     for (int64_t b = 0; b < batch; ++b) {
       const T keep = starts[t * batch + b] ? T(0) : T(1);
       for (int64_t j = 0; j < H; ++j) dh_next[b * H + j] = keep * dhp[b * H + j];
@@ -97,25 +98,25 @@ void LstmBackward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, 
   if (dh0) Row(dh0, batch * H) += Row(dh_next.data(), batch * H);
   if (dc0) Row(dc0, batch * H) += Row(dc_next.data(), batch * H);
   const auto dG = Mat(static_cast<const T*>(dgates), N, G);         // [N, 4H]
-  Gemm(Mat(dw_hh, G, H), dG.transpose(), Mat(static_cast<const T*>(k.hp), N, H), true);
-  Gemm(Mat(dw_ih, G, s.in), dG.transpose(), Mat(x, N, s.in), true);
+  Gemm(Mat(dw_hh, G, H), dG.transpose(), Mat(static_cast<const T*>(k.hp), N, H), true, gemm.weight_grad);
+  Gemm(Mat(dw_ih, G, s.in), dG.transpose(), Mat(x, N, s.in), true, gemm.weight_grad);
   const RowVec<T> dbias = dG.colwise().sum();
   Row(db_ih, G) += dbias;
   Row(db_hh, G) += dbias;
-  if (dx) Gemm(Mat(dx, N, s.in), dG, Mat(w_ih, G, s.in), true);
+  if (dx) Gemm(Mat(dx, N, s.in), dG, Mat(w_ih, G, s.in), true, gemm.data);
 }
 
 template void LstmForward<float>(const LstmShape&, int64_t, int64_t, const float*, const uint8_t*, const float*,
                                  const float*, const float*, const float*, const float*, const float*,
-                                 const LstmCache<float>&);
+                                 const LstmCache<float>&, const LayerGemm&);
 template void LstmForward<double>(const LstmShape&, int64_t, int64_t, const double*, const uint8_t*, const double*,
                                   const double*, const double*, const double*, const double*, const double*,
-                                  const LstmCache<double>&);
+                                  const LstmCache<double>&, const LayerGemm&);
 template void LstmBackward<float>(const LstmShape&, int64_t, int64_t, const float*, const uint8_t*, const float*,
                                   const float*, const LstmCache<float>&, const float*, float*, float*, float*, float*,
-                                  float*, float*, float*, float*);
+                                  float*, float*, float*, float*, const LayerGemm&);
 template void LstmBackward<double>(const LstmShape&, int64_t, int64_t, const double*, const uint8_t*, const double*,
                                    const double*, const LstmCache<double>&, const double*, double*, double*, double*,
-                                   double*, double*, double*, double*, double*);
+                                   double*, double*, double*, double*, double*, const LayerGemm&);
 
 }  // namespace qs::nn

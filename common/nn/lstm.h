@@ -17,6 +17,8 @@
 
 #include <cstdint>
 
+#include "common/nn/gemm_mode.h"
+
 namespace qs::nn {
 
 struct LstmShape {
@@ -35,16 +37,19 @@ struct LstmCache {
 };
 
 // x [N, I], starts [N], h0 [B, H], c0 [B, H] -> cache (h is the output). The final state is row
-// block T-1 of cache.h and cache.c.
+// block T-1 of cache.h and cache.c. The input projection in gemm.data, each step's h·W_hhᵀ in
+// gemm.recurrent.
 template <typename T>
 void LstmForward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, const uint8_t* starts, const T* h0,
-                 const T* c0, const T* w_ih, const T* w_hh, const T* b_ih, const T* b_hh, const LstmCache<T>& cache);
+                 const T* c0, const T* w_ih, const T* w_hh, const T* b_ih, const T* b_hh, const LstmCache<T>& cache,
+                 const LayerGemm& gemm);
 
 // dh [N, H]: gradient with respect to the outputs. dgates [N, 4H]: scratch. Accumulates into
 // dx [N, I] (skipped if null), dw_ih, dw_hh, db_ih, db_hh, and dh0, dc0 [B, H] (skipped if null).
+// dx in gemm.data, the per-step dgates·W_hh in gemm.recurrent, dw_ih and dw_hh in gemm.weight_grad.
 template <typename T>
 void LstmBackward(const LstmShape& s, int64_t steps, int64_t batch, const T* x, const uint8_t* starts, const T* w_ih,
                   const T* w_hh, const LstmCache<T>& cache, const T* dh, T* dgates, T* dx, T* dw_ih, T* dw_hh,
-                  T* db_ih, T* db_hh, T* dh0, T* dc0);
+                  T* db_ih, T* db_hh, T* dh0, T* dc0, const LayerGemm& gemm);
 
 }  // namespace qs::nn

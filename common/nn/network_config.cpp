@@ -65,6 +65,9 @@ PolicyNetConfig FromProto(const NetworkConfig& c) {
   p.init_seed = c.init_seed();
   p.inputs = ObservationInputs::From(c);
   p.precision = ParsePrecision("network.precision", c.precision());
+  const auto& parts = c.bf16_parts();
+  p.bf16_parts = {parts.encoders(),   parts.lstm_input(), parts.lstm_recurrent(),
+                  parts.actor_head(), parts.critic(),     parts.weight_gradients()};
   return p;
 }
 

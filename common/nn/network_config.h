@@ -5,7 +5,7 @@
 
 #include "common/config/observation_inputs.h"
 #include "common/nn/precision.h"
-#include "proto/config.pb.h"
+#include "proto/network_config.pb.h"
 
 namespace qs::nn {
 
@@ -26,6 +26,7 @@ struct PolicyNetConfig {
   uint64_t init_seed = 1;
   ObservationInputs inputs;       // which observation parts have a branch (all, but in ablations)
   Precision precision = Precision::kFp32;  // of the matrix products (common/nn/precision.h)
+  Bf16Parts bf16_parts;                    // with bf16: the parts whose products are bf16
 
   static constexpr int kImages = ObservationInputs::kImages;  // depth, local map, global map
   // LSTM input: the encodings of the images read and the action embedding if it is read (832 for

@@ -205,7 +205,7 @@ void PolicyNetT<T>::Initialize(uint64_t seed) {
 
 template <typename T>
 void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* h0, const T* c0, int64_t steps,
-                            int64_t batch, Workspace& ws) {
+                            int64_t batch, const PartGemm& gemm, Workspace& ws) {
   const PolicyNetConfig& cfg = cfg_;
   const EncoderShapes e = MakeEncoderShapes(cfg);
   const int64_t N = steps * batch, F = cfg.encoder_features, E = cfg.action_features, V = cfg.action_vector_size;
@@ -220,8 +220,10 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
   for (int k = 0; k < PolicyNetConfig::kImages; ++k)
     if (in.image[k]) used.push_back(k);
   const int n_used = static_cast<int>(used.size());
+  // conv1's and conv2's outputs are kept in bf16 where every product that reads them rounds them
+  // anyway: the next convolution's forward and its weight gradient.
   ws.bf16_acts = false;
-  if constexpr (std::is_same_v<T, float>) ws.bf16_acts = CurrentGemmMode().bf16;
+  if constexpr (std::is_same_v<T, float>) ws.bf16_acts = gemm.encoders.data.bf16 && gemm.encoders.weight_grad.bf16;
   for (int k : used) {
     if (ws.bf16_acts) {
       Reserve(ws.a1_bf16[k], N * e.c1.out_size());
@@ -238,13 +240,14 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
     const auto& o = off_->enc[k];
     T* a3 = ws.a3[k].data();
     T* feat = ws.feat[k].data();
-    Conv2dForward<T, uint8_t>(e.c1, N, obs.images[k], obs.image_stride, scale, P + o.c1w, P + o.c1b, a1);
+    const LayerGemm& g = gemm.encoders;
+    Conv2dForward<T, uint8_t>(e.c1, N, obs.images[k], obs.image_stride, scale, P + o.c1w, P + o.c1b, a1, g);
     ReluForward(N * e.c1.out_size(), a1);
-    Conv2dForward<T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, P + o.c2b, a2);
+    Conv2dForward<T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, P + o.c2b, a2, g);
     ReluForward(N * e.c2.out_size(), a2);
-    Conv2dForward<T>(e.c3, N, a2, e.c2.out_size(), T(1), P + o.c3w, P + o.c3b, a3);
+    Conv2dForward<T>(e.c3, N, a2, e.c2.out_size(), T(1), P + o.c3w, P + o.c3b, a3, g);
     ReluForward<T>(N * e.c3.out_size(), a3);
-    LinearForward<T>(e.fc, N, a3, P + o.fcw, P + o.fcb, feat);
+    LinearForward<T>(e.fc, N, a3, P + o.fcw, P + o.fcb, feat, g);
     ReluForward<T>(N * F, feat);
   };
   auto encode = [&](int k) {
@@ -256,12 +259,8 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
   // A few samples (Act for one or two envs) are too little work to split inside a layer; run the
   // encoders side by side instead, each on one thread. Larger batches split every layer.
   if (N < kSmallBatch && n_used > 1 && !omp_in_parallel() && omp_get_max_threads() > 1) {
-    const GemmMode mode = CurrentGemmMode();  // thread-local: each thread of the region takes the caller's
 #pragma omp parallel for schedule(dynamic, 1) num_threads(std::min(omp_get_max_threads(), n_used))
-    for (int j = 0; j < n_used; ++j) {
-      const ScopedGemmMode same_mode(mode);
-      encode(used[j]);
-    }
+    for (int j = 0; j < n_used; ++j) encode(used[j]);
   } else {
     for (int k : used) encode(k);
   }
@@ -275,7 +274,7 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
     T* av = Reserve(ws.av, N * V);
     for (int64_t i = 0; i < N * V; ++i) av[i] = static_cast<T>(obs.action_vec[i]);
     T* emb = Reserve(ws.emb, N * E);
-    LinearForward<T>({V, E}, N, av, P + off_->emb_w, P + off_->emb_b, emb);
+    LinearForward<T>({V, E}, N, av, P + off_->emb_w, P + off_->emb_b, emb, gemm.encoders);
     ReluForward<T>(N * E, emb);
     parts.push_back(emb);
     widths.push_back(E);
@@ -304,7 +303,7 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
     h0a = ha, c0a = ca, h0c = hc, c0c = cc;
   }
   LstmForward<T>({X, H}, steps, batch, x, starts, h0a, c0a, P + off_->lstm.wih, P + off_->lstm.whh,
-                 P + off_->lstm.bih, P + off_->lstm.bhh, ws.lstm());
+                 P + off_->lstm.bih, P + off_->lstm.bhh, ws.lstm(), gemm.lstm);
   const T* critic_in = ws.h.data();
   if (cfg.critic_lstm) {
     Reserve(ws.cgates, N * 4 * H);
@@ -314,7 +313,7 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
     Reserve(ws.ch, N * H);
     const auto& o = off_->critic_lstm;
     LstmForward<T>({X, H}, steps, batch, x, starts, h0c, c0c, P + o.wih, P + o.whh, P + o.bih, P + o.bhh,
-                   ws.critic_lstm());
+                   ws.critic_lstm(), gemm.critic_lstm);
     critic_in = ws.ch.data();
     // The final state, [h_actor, h_critic] per env, from the last step's rows of both LSTMs.
     T* fh = Reserve(ws.final_h, batch * 2 * H);
@@ -328,47 +327,48 @@ void PolicyNetT<T>::Forward(const ObsView& obs, const uint8_t* starts, const T* 
     }
   }
   HeadForward(off_->actor, A, N, ws.h.data(), Reserve(ws.actor_first, N * cfg.head_hidden_first),
-              Reserve(ws.actor_hidden, N * Hh), Reserve(ws.logits, N * A));
+              Reserve(ws.actor_hidden, N * Hh), Reserve(ws.logits, N * A), gemm.actor_head);
   HeadForward(off_->critic, 1, N, critic_in, Reserve(ws.critic_first, N * cfg.head_hidden_first),
-              Reserve(ws.critic_hidden, N * Hh), Reserve(ws.values, N));
+              Reserve(ws.critic_hidden, N * Hh), Reserve(ws.values, N), gemm.critic_head);
 }
 
 template <typename T>
 void PolicyNetT<T>::HeadForward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, T* first,
-                                T* hidden, T* y) const {
+                                T* hidden, T* y, const LayerGemm& gemm) const {
   const int64_t H = cfg_.lstm_hidden, Hh = cfg_.head_hidden, Pw = cfg_.head_hidden_first;
   const T* P = params_.data();
   if (Pw > 0) {
-    LinearForward<T>({H, Pw}, n, x, P + o.w0, P + o.b0, first);
+    LinearForward<T>({H, Pw}, n, x, P + o.w0, P + o.b0, first, gemm);
     ReluForward<T>(n * Pw, first);
     x = first;
   }
-  MlpHeadForward<T>({Pw > 0 ? Pw : H, Hh, out}, n, x, P + o.w1, P + o.b1, P + o.w2, P + o.b2, hidden, y);
+  MlpHeadForward<T>({Pw > 0 ? Pw : H, Hh, out}, n, x, P + o.w1, P + o.b1, P + o.w2, P + o.b2, hidden, y, gemm);
 }
 
 template <typename T>
 void PolicyNetT<T>::HeadBackward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, const T* first,
-                                 const T* hidden, const T* dy, Workspace& ws, T* dx) {
+                                 const T* hidden, const T* dy, const LayerGemm& gemm, Workspace& ws, T* dx) {
   const int64_t H = cfg_.lstm_hidden, Hh = cfg_.head_hidden, Pw = cfg_.head_hidden_first;
   const T* P = params_.data();
   T* G = grads_.data();
   T* d_hidden = Reserve(ws.d_hidden, n * Hh);
   if (Pw == 0) {
     MlpHeadBackward<T>({H, Hh, out}, n, x, P + o.w1, P + o.w2, hidden, dy, d_hidden, dx, G + o.w1, G + o.b1,
-                       G + o.w2, G + o.b2);
+                       G + o.w2, G + o.b2, gemm);
     return;
   }
   T* d_first = Reserve(ws.d_first, n * Pw);
   std::fill(d_first, d_first + n * Pw, T(0));
   MlpHeadBackward<T>({Pw, Hh, out}, n, first, P + o.w1, P + o.w2, hidden, dy, d_hidden, d_first, G + o.w1, G + o.b1,
-                     G + o.w2, G + o.b2);
+                     G + o.w2, G + o.b2, gemm);
   ReluBackward<T>(n * Pw, first, d_first);
-  LinearBackward<T>({H, Pw}, n, x, P + o.w0, d_first, dx, G + o.w0, G + o.b0);
+  LinearBackward<T>({H, Pw}, n, x, P + o.w0, d_first, dx, G + o.w0, G + o.b0, gemm);
 }
 
 template <typename T>
-GemmMode PolicyNetT<T>::PrepareGemmMode() {
-  if (precision_ != Precision::kBf16) return {};
+typename PolicyNetT<T>::PartGemm PolicyNetT<T>::PrepareGemm() {
+  PartGemm g;  // fp32 everywhere
+  if (precision_ != Precision::kBf16) return g;
   if constexpr (std::is_same_v<T, float>) {
     if (params_changed_) {
       const int64_t n = layout_.size();
@@ -376,17 +376,28 @@ GemmMode PolicyNetT<T>::PrepareGemmMode() {
       bf16_params_ = {params_.data(), params_bf16_.data(), n};
       params_changed_ = false;
     }
-    return {true, &bf16_params_};
+    const Bf16Parts& on = cfg_.bf16_parts;
+    auto mode = [&](bool bf16) { return bf16 ? GemmMode{true, &bf16_params_} : GemmMode{}; };
+    // A layer's weight gradients are bf16 where weight_gradients is on and so is the layer's part
+    // (for an LSTM: either of its products).
+    auto layer = [&](bool data, bool recurrent) {
+      return LayerGemm{mode(data), mode(recurrent), mode(on.weight_gradients && (data || recurrent))};
+    };
+    g.encoders = layer(on.encoders, on.encoders);
+    g.lstm = layer(on.lstm_input, on.lstm_recurrent);
+    g.critic_lstm = layer(on.critic && on.lstm_input, on.critic && on.lstm_recurrent);
+    g.actor_head = layer(on.actor_head, on.actor_head);
+    g.critic_head = layer(on.critic, on.critic);
   }
-  return {};
+  return g;
 }
 
 template <typename T>
 void PolicyNetT<T>::Act(const ActInput& in, const ActOutput& out, ActMode mode, Rng* rng) {
-  const ScopedGemmMode gemm_mode(PrepareGemmMode());
+  const PartGemm gemm = PrepareGemm();
   Workspace& ws = *act_ws_;
   const int64_t K = in.k, S = cfg_.state_size(), A = cfg_.n_actions;
-  Forward(in.obs, in.episode_start, in.h, in.c, 1, K, ws);
+  Forward(in.obs, in.episode_start, in.h, in.c, 1, K, gemm, ws);
   const T* h = cfg_.critic_lstm ? ws.final_h.data() : ws.h.data();
   const T* c = cfg_.critic_lstm ? ws.final_c.data() : ws.c.data();
   std::copy(h, h + K * S, out.h);
@@ -406,9 +417,9 @@ void PolicyNetT<T>::Act(const ActInput& in, const ActOutput& out, ActMode mode, 
 
 template <typename T>
 void PolicyNetT<T>::Evaluate(const SequenceInput& in) {
-  const ScopedGemmMode gemm_mode(PrepareGemmMode());
+  const PartGemm gemm = PrepareGemm();
   last_ = in;
-  Forward(in.obs, in.episode_start, in.h0, in.c0, in.steps, in.batch, *train_ws_);
+  Forward(in.obs, in.episode_start, in.h0, in.c0, in.steps, in.batch, gemm, *train_ws_);
 }
 
 template <typename T>
@@ -432,7 +443,7 @@ const T* PolicyNetT<T>::final_c() const {
 
 template <typename T>
 void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
-  const ScopedGemmMode gemm_mode(PrepareGemmMode());
+  const PartGemm gemm = PrepareGemm();
   Workspace& ws = *train_ws_;
   const SequenceInput& in = last_;
   const PolicyNetConfig& cfg = cfg_;
@@ -454,10 +465,11 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
   T* dh_critic = cfg.critic_lstm ? zeroed(ws.dh_critic, N * H) : cfg.critic_detached ? nullptr : dh;
   const T* critic_in = cfg.critic_lstm ? ws.ch.data() : ws.h.data();
   if (dvalues)
-    HeadBackward(off_->critic, 1, N, critic_in, ws.critic_first.data(), ws.critic_hidden.data(), dvalues, ws,
-                 dh_critic);
+    HeadBackward(off_->critic, 1, N, critic_in, ws.critic_first.data(), ws.critic_hidden.data(), dvalues,
+                 gemm.critic_head, ws, dh_critic);
   if (dlogits)
-    HeadBackward(off_->actor, A, N, ws.h.data(), ws.actor_first.data(), ws.actor_hidden.data(), dlogits, ws, dh);
+    HeadBackward(off_->actor, A, N, ws.h.data(), ws.actor_first.data(), ws.actor_hidden.data(), dlogits,
+                 gemm.actor_head, ws, dh);
 
   // LSTMs (critic, then actor), both into the concatenated input.
   T* dx = zeroed(ws.dx, N * X);
@@ -466,11 +478,11 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
     const auto& o = off_->critic_lstm;
     LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + o.wih, P + o.whh,
                     ws.critic_lstm(), dh_critic, dgates, dx, G + o.wih, G + o.whh, G + o.bih, G + o.bhh, nullptr,
-                    nullptr);
+                    nullptr, gemm.critic_lstm);
   }
   const auto& lo = off_->lstm;
   LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + lo.wih, P + lo.whh, ws.lstm(), dh,
-                  dgates, dx, G + lo.wih, G + lo.whh, G + lo.bih, G + lo.bhh, nullptr, nullptr);
+                  dgates, dx, G + lo.wih, G + lo.whh, G + lo.bih, G + lo.bhh, nullptr, nullptr, gemm.lstm);
 
   // Split, into the branches that exist.
   const ObservationInputs& inputs = cfg.inputs;
@@ -493,7 +505,8 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
   // Action embedding (its input is an observation: no input gradient).
   if (d_emb) {
     ReluBackward<T>(N * E, ws.emb.data(), d_emb);
-    LinearBackward<T>({V, E}, N, ws.av.data(), P + off_->emb_w, d_emb, nullptr, G + off_->emb_w, G + off_->emb_b);
+    LinearBackward<T>({V, E}, N, ws.av.data(), P + off_->emb_w, d_emb, nullptr, G + off_->emb_w, G + off_->emb_b,
+                      gemm.encoders);
   }
 
   // Encoders, last first.
@@ -501,18 +514,19 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
   // a1 and a2 as the forward stored them: T or Bf16 (ws.bf16_acts).
   auto encoder_backward = [&](int k, const auto* a1, const auto* a2) {
     const auto& o = off_->enc[k];
+    const LayerGemm& g = gemm.encoders;
     ReluBackward<T>(N * F, ws.feat[k].data(), d_feat[k]);
     T* d_a3 = zeroed(ws.d_a3, N * e.c3.out_size());
-    LinearBackward<T>(e.fc, N, ws.a3[k].data(), P + o.fcw, d_feat[k], d_a3, G + o.fcw, G + o.fcb);
+    LinearBackward<T>(e.fc, N, ws.a3[k].data(), P + o.fcw, d_feat[k], d_a3, G + o.fcw, G + o.fcb, g);
     ReluBackward<T>(N * e.c3.out_size(), ws.a3[k].data(), d_a3);
     T* d_a2 = zeroed(ws.d_a2, N * e.c2.out_size());
-    Conv2dBackward<T>(e.c3, N, a2, e.c2.out_size(), T(1), P + o.c3w, d_a3, G + o.c3w, G + o.c3b, d_a2);
+    Conv2dBackward<T>(e.c3, N, a2, e.c2.out_size(), T(1), P + o.c3w, d_a3, G + o.c3w, G + o.c3b, d_a2, g);
     ReluBackward(N * e.c2.out_size(), a2, d_a2);
     T* d_a1 = zeroed(ws.d_a1, N * e.c1.out_size());
-    Conv2dBackward<T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, d_a2, G + o.c2w, G + o.c2b, d_a1);
+    Conv2dBackward<T>(e.c2, N, a1, e.c1.out_size(), T(1), P + o.c2w, d_a2, G + o.c2w, G + o.c2b, d_a1, g);
     ReluBackward(N * e.c1.out_size(), a1, d_a1);
     Conv2dBackward<T, uint8_t>(e.c1, N, in.obs.images[k], in.obs.image_stride, scale, P + o.c1w, d_a1, G + o.c1w,
-                               G + o.c1b, nullptr);
+                               G + o.c1b, nullptr, g);
   };
   for (int k = PolicyNetConfig::kImages - 1; k >= 0; --k) {
     if (!inputs.image[k]) continue;

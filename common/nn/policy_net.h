@@ -29,7 +29,9 @@
 //
 // Precision (config().precision, common/nn/precision.h): in bf16 the matrix products of Act,
 // Evaluate and Backward take bf16 operands, the parameters' from a bf16 copy that is rounded again
-// only after params() was written through; everything else is fp32. A double network is fp32.
+// only after params() was written through, in the parts config().bf16_parts names (all by
+// default); everything else is fp32. A double network is fp64. Each call passes the modes to its
+// layers explicitly (common/nn/gemm_mode.h).
 //
 // T is float for use; double exists for the finite-difference gradient checks.
 // Not thread-safe: one PolicyNetT per thread. Act and Evaluate/Backward use separate workspaces,
@@ -41,6 +43,7 @@
 #include <vector>
 
 #include "common/nn/bf16_gemm.h"
+#include "common/nn/gemm_mode.h"
 #include "common/nn/network_config.h"
 #include "common/nn/param_layout.h"
 #include "common/random.h"
@@ -139,16 +142,20 @@ class PolicyNetT {
   struct Offsets;
   struct HeadOffsets;
   struct Workspace;
+  // The modes of one call's products, part by part.
+  struct PartGemm {
+    LayerGemm encoders, lstm, critic_lstm, actor_head, critic_head;
+  };
   void Forward(const ObsView& obs, const uint8_t* starts, const T* h0, const T* c0, int64_t steps, int64_t batch,
-               Workspace& ws);
+               const PartGemm& gemm, Workspace& ws);
   // One head: [first layer] -> hidden -> out over x [n, H]; the backward accumulates into dx.
-  void HeadForward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, T* first, T* hidden,
-                   T* y) const;
+  void HeadForward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, T* first, T* hidden, T* y,
+                   const LayerGemm& gemm) const;
   void HeadBackward(const HeadOffsets& o, int64_t out, int64_t n, const T* x, const T* first,
-                    const T* hidden, const T* dy, Workspace& ws, T* dx);
-  // The GemmMode of a call: bf16 with the parameters' copy (rounded again if params() was
-  // written), or fp32.
-  GemmMode PrepareGemmMode();
+                    const T* hidden, const T* dy, const LayerGemm& gemm, Workspace& ws, T* dx);
+  // bf16 with the parameters' copy (rounded again if params() was written) in the parts
+  // config().bf16_parts names, where the precision is bf16; fp32 everywhere else.
+  PartGemm PrepareGemm();
 
   PolicyNetConfig cfg_;
   ParamLayout layout_;

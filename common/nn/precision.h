@@ -13,6 +13,19 @@ namespace qs::nn {
 
 enum class Precision { kFp32, kBf16 };
 
+// In bf16 precision: the parts of the network whose products take bf16 operands
+// (network.bf16_parts; every part by default). A part switched off runs its products in fp32,
+// the rest stays bf16: how the cost of bf16 to learning is traced to a part (docs/network.md,
+// "Precision"). fp32 precision ignores it.
+struct Bf16Parts {
+  bool encoders = true;          // the three CNNs with their FC layers, and the action embedding
+  bool lstm_input = true;        // the LSTMs' input projection x·W_ihᵀ and its gradient into x
+  bool lstm_recurrent = true;    // the LSTMs' per-step h·W_hhᵀ, forward and backward
+  bool actor_head = true;        // the policy head
+  bool critic = true;            // the value head and the critic's own LSTM (critic_lstm)
+  bool weight_gradients = true;  // every dW = dYᵀ·X, in the parts that are on
+};
+
 // "fp32" | "bf16"; ConfigError naming `field` otherwise.
 Precision ParsePrecision(std::string_view field, std::string_view value);
 const char* PrecisionName(Precision p);

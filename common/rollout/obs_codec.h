@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <string>
 
-#include "proto/config.pb.h"
+#include "proto/transport_config.pb.h"
 #include "proto/rollout.pb.h"
 
 namespace qs {

@@ -22,7 +22,7 @@
 #include "common/transport/envelope_cdr.h"  // EnvelopeView
 #include "common/transport/participant.h"
 #include "common/transport/topics.h"
-#include "proto/config.pb.h"
+#include "proto/transport_config.pb.h"
 
 namespace qs {
 

@@ -36,7 +36,7 @@
 
 #include "common/transport/keystore.h"
 #include "common/transport/topics.h"
-#include "proto/config.pb.h"
+#include "proto/transport_config.pb.h"
 
 namespace qs {
 

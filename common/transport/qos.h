@@ -24,7 +24,7 @@
 #include <string>
 
 #include "common/transport/topics.h"
-#include "proto/config.pb.h"
+#include "proto/transport_config.pb.h"
 
 namespace qs {
 

@@ -1,10 +1,10 @@
-// Checks and interpretation of TransportConfig (proto/config.proto) and of run ids.
+// Checks and interpretation of TransportConfig (proto/transport_config.proto) and of run ids.
 #pragma once
 
 #include <string>
 #include <string_view>
 
-#include "proto/config.pb.h"
+#include "proto/transport_config.pb.h"
 
 namespace qs {
 
@@ -21,7 +21,7 @@ void ValidateRunId(const std::string& run_id, std::string_view field = "run_id")
 const std::string& BuiltinProfile(std::string_view name);
 
 // The configuration string for dds_create_domain from cfg.profile (see its comment in
-// proto/config.proto) followed by one XML fragment with cfg.peers, if any. Empty when Cyclone
+// proto/transport_config.proto) followed by one XML fragment with cfg.peers, if any. Empty when Cyclone
 // should configure itself ("env" and no peers). ConfigError if a profile file does not exist.
 std::string CycloneConfig(const TransportConfig& cfg);
 

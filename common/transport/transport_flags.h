@@ -6,7 +6,7 @@
 
 #include "common/cli.h"
 #include "common/transport/keystore.h"
-#include "proto/config.pb.h"
+#include "proto/transport_config.pb.h"
 
 namespace qs {
 

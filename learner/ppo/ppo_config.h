@@ -1,10 +1,10 @@
-// Conversions of PpoConfig (proto/config.proto) into the pieces of the learner that use it.
+// Conversions of PpoConfig (proto/ppo_config.proto) into the pieces of the learner that use it.
 #pragma once
 
 #include "learner/optim/adam.h"
 #include "learner/optim/schedule.h"
 #include "learner/ppo/ppo_loss.h"
-#include "proto/config.pb.h"
+#include "proto/ppo_config.pb.h"
 
 namespace qs {
 

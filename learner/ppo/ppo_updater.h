@@ -24,7 +24,7 @@
 #include "learner/ppo/ppo_loss.h"
 #include "learner/ppo/return_scale.h"
 #include "common/rollout/rollout_batch.h"
-#include "proto/config.pb.h"
+#include "proto/ppo_config.pb.h"
 
 namespace qs {
 

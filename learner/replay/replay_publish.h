@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "common/transport/participant.h"
-#include "proto/config.pb.h"
+#include "proto/transport_config.pb.h"
 
 namespace qs {
 

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "common/transport/participant.h"
-#include "proto/config.pb.h"
+#include "proto/transport_config.pb.h"
 #include "proto/metrics.pb.h"
 
 namespace qs {

@@ -231,8 +231,11 @@ int RunNnBench(const std::vector<std::string>& args) {
     for (auto& v : a) v = static_cast<float>(rng.Uniform(-1, 1));
     for (auto& v : b) v = static_cast<float>(rng.Uniform(-1, 1));
     for (nn::Precision p : precisions) {
-      const nn::ScopedGemmMode mode({p == nn::Precision::kBf16, nullptr});
-      auto gemm = [&] { nn::GemmSerial(nn::Mat(c.data(), m, n), nn::Mat(a.data(), m, k), nn::Mat(b.data(), n, k).transpose(), false); };
+      const nn::GemmMode mode{p == nn::Precision::kBf16, nullptr};
+      auto gemm = [&] {
+        nn::GemmSerial(nn::Mat(c.data(), m, n), nn::Mat(a.data(), m, k), nn::Mat(b.data(), n, k).transpose(), false,
+                       mode);
+      };
       gemm();
       std::vector<double> rates;
       for (int r = 0; r < reps; ++r) {

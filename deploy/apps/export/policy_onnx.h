@@ -25,7 +25,8 @@
 #include "deploy/apps/export/fixed16.h"
 #include "deploy/apps/export/onnx_graph.h"
 #include "onnx/onnx_pb.h"  // onnx-ml.pb.h, with the ONNX_API it needs
-#include "proto/config.pb.h"
+#include "proto/env_config.pb.h"
+#include "proto/network_config.pb.h"
 
 namespace qs::exporter {
 

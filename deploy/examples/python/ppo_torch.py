@@ -8,8 +8,8 @@ the Python API that a researcher can start from.
 
 The network is the thesis's (thesis Table 3.1, docs/network.md): a NatureCNN per image, FC 64
 on the action vector, an LSTM of 256, actor and critic heads of 64. PPO: GAE, clipped loss,
-value loss, entropy bonus, gradient clipping, the config's defaults (proto/config.proto
-PpoConfig) but a shorter horizon. Sequence minibatches are whole rollouts of a subset of the
+value loss, entropy bonus, gradient clipping, the config's defaults (proto/ppo_config.proto) but
+a shorter horizon. Sequence minibatches are whole rollouts of a subset of the
 envs, the LSTM state reset where an episode began. Truncated episodes bootstrap from the value
 of info["final_obs"] (the vector env resets in the same step). One CSV row per update with the
 columns of qs-train's metrics (deploy/analysis/qs-analysis compare-curves reads it); the episode

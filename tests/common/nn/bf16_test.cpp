@@ -109,12 +109,18 @@ TEST(Bf16Test, RoundingIsNearestEvenWithSpecialValues) {
   EXPECT_TRUE(std::isinf(Bf16ToFloat(y[13])));
 }
 
+// Every product of a layer call in bf16, or every one in fp32.
+LayerGemm EveryProduct(bool bf16) {
+  const GemmMode m{bf16, nullptr};
+  return {m, m, m};
+}
+
 struct GemmCase {
   int64_t m, n, k;
   bool ta, tb, accumulate, serial;
 };
 
-// C (+)= op(A)·op(B) through Gemm() in a bf16 mode, against double over the exact operands (the
+// C (+)= op(A)·op(B) through Gemm(, bf16) in a bf16 mode, against double over the exact operands (the
 // worst-case bound) and over the bf16-rounded operands (only fp32 summation error remains).
 void CheckGemm(const GemmCase& g) {
   Rng rng(2 + g.m + g.n * 7 + g.k * 13);
@@ -123,13 +129,13 @@ void CheckGemm(const GemmCase& g) {
   auto A = Mat(a.data(), g.ta ? g.k : g.m, g.ta ? g.m : g.k);
   auto B = Mat(b.data(), g.tb ? g.n : g.k, g.tb ? g.k : g.n);
   {
-    const ScopedGemmMode bf16({true, nullptr});
+    const GemmMode bf16{true, nullptr};
     auto C = Mat(c.data(), g.m, g.n);
-    if (g.ta && g.tb) g.serial ? GemmSerial(C, A.transpose(), B.transpose(), g.accumulate)
-                               : Gemm(C, A.transpose(), B.transpose(), g.accumulate);
-    else if (g.ta) g.serial ? GemmSerial(C, A.transpose(), B, g.accumulate) : Gemm(C, A.transpose(), B, g.accumulate);
-    else if (g.tb) g.serial ? GemmSerial(C, A, B.transpose(), g.accumulate) : Gemm(C, A, B.transpose(), g.accumulate);
-    else g.serial ? GemmSerial(C, A, B, g.accumulate) : Gemm(C, A, B, g.accumulate);
+    if (g.ta && g.tb) g.serial ? GemmSerial(C, A.transpose(), B.transpose(), g.accumulate, bf16)
+                               : Gemm(C, A.transpose(), B.transpose(), g.accumulate, bf16);
+    else if (g.ta) g.serial ? GemmSerial(C, A.transpose(), B, g.accumulate, bf16) : Gemm(C, A.transpose(), B, g.accumulate, bf16);
+    else if (g.tb) g.serial ? GemmSerial(C, A, B.transpose(), g.accumulate, bf16) : Gemm(C, A, B.transpose(), g.accumulate, bf16);
+    else g.serial ? GemmSerial(C, A, B, g.accumulate, bf16) : Gemm(C, A, B, g.accumulate, bf16);
   }
   auto at = [&](int64_t i, int64_t p) { return double(g.ta ? a[p * g.m + i] : a[i * g.k + p]); };
   auto bt = [&](int64_t p, int64_t j) { return double(g.tb ? b[j * g.k + p] : b[p * g.n + j]); };
@@ -175,7 +181,7 @@ TEST(Bf16Test, GemmIsWithinTheBoundForEveryLayoutAndSplit) {
 
 TEST(Bf16Test, ShapeMismatchIsAnError) {
   std::vector<float> a(6), b(6), c(4);
-  EXPECT_THROW(GemmBf16({c.data(), 2, 2, 2}, {a.data(), 2, 3, 3, 1}, {b.data(), 2, 3, 3, 1}, false, true),
+  EXPECT_THROW(GemmBf16({c.data(), 2, 2, 2}, {a.data(), 2, 3, 3, 1}, {b.data(), 2, 3, 3, 1}, false, true, nullptr),
                std::invalid_argument);
 }
 
@@ -202,13 +208,13 @@ TEST(Bf16Test, LinearForwardAndBackwardWithinTheBound) {
              dy = Random(n * s.out, rng);
   auto run = [&](bool bf16, const std::vector<float>& xx, const std::vector<float>& ww, const std::vector<float>& bb,
                  const std::vector<float>& ddy, std::vector<float>& y, std::vector<float>& dx, std::vector<float>& dw) {
-    const ScopedGemmMode mode({bf16, nullptr});
+    const LayerGemm mode = EveryProduct(bf16);
     y.assign(n * s.out, 0);
     dx.assign(n * s.in, 0);
     dw.assign(s.out * s.in, 0);
     std::vector<float> db(s.out, 0);
-    LinearForward<float>(s, n, xx.data(), ww.data(), bb.data(), y.data());
-    LinearBackward<float>(s, n, xx.data(), ww.data(), ddy.data(), dx.data(), dw.data(), db.data());
+    LinearForward<float>(s, n, xx.data(), ww.data(), bb.data(), y.data(), mode);
+    LinearBackward<float>(s, n, xx.data(), ww.data(), ddy.data(), dx.data(), dw.data(), db.data(), mode);
   };
   std::vector<float> y16, dx16, dw16, y32, dx32, dw32, yb, dxb, dwb;
   run(true, x, w, b, dy, y16, dx16, dw16);
@@ -232,20 +238,20 @@ TEST(Bf16Test, Conv2dForwardAndBackwardWithinTheBound) {
                b = Random(s.out_c, rng), dout = Random(n * s.out_size(), rng);
     auto run = [&](bool bf16, const std::vector<float>& in, const std::vector<float>& ww, const std::vector<float>& dd,
                    std::vector<float>& y, std::vector<float>& dw, std::vector<float>& din) {
-      const ScopedGemmMode mode({bf16, nullptr});
+      const LayerGemm mode = EveryProduct(bf16);
       y.assign(n * s.out_size(), 0);
       dw.assign(s.weight_size(), 0);
       din.assign(n * s.in_size(), 0);
       std::vector<float> bias(s.out_c, 0), db(s.out_c, 0);
       if (ww.data() == w.data()) bias = b;
       if (first) {
-        Conv2dForward<float, uint8_t>(s, n, img.data(), s.in_size(), 1.0f / 255, ww.data(), bias.data(), y.data());
+        Conv2dForward<float, uint8_t>(s, n, img.data(), s.in_size(), 1.0f / 255, ww.data(), bias.data(), y.data(), mode);
         Conv2dBackward<float, uint8_t>(s, n, img.data(), s.in_size(), 1.0f / 255, ww.data(), dd.data(), dw.data(),
-                                       db.data(), nullptr);
+                                       db.data(), nullptr, mode);
       } else {
-        Conv2dForward<float, float>(s, n, in.data(), s.in_size(), 1.0f, ww.data(), bias.data(), y.data());
+        Conv2dForward<float, float>(s, n, in.data(), s.in_size(), 1.0f, ww.data(), bias.data(), y.data(), mode);
         Conv2dBackward<float, float>(s, n, in.data(), s.in_size(), 1.0f, ww.data(), dd.data(), dw.data(), db.data(),
-                                     din.data());
+                                     din.data(), mode);
       }
     };
     std::vector<float> y16, dw16, din16, y32, dw32, din32, yb, dwb, dinb;
@@ -290,7 +296,7 @@ TEST(Bf16Test, ReluOnBf16ActivationsCommutesWithTheRounding) {
 TEST(Bf16Test, Conv2dWithBf16StorageIsTheRoundedFp32Path) {
   SKIP_WITHOUT_BF16();
   Rng rng(7);
-  const ScopedGemmMode mode({true, nullptr});
+  const LayerGemm mode = EveryProduct(true);
   const Conv2dShape s{20, 20, 32, 64, 4, 2}, s1{84, 84, 1, 32, 8, 4};
   const int64_t n = 40;  // several chunks, run on the OpenMP threads
   std::vector<uint8_t> img(n * s1.in_size());
@@ -301,8 +307,8 @@ TEST(Bf16Test, Conv2dWithBf16StorageIsTheRoundedFp32Path) {
   // Bf16 out from uint8 images (conv1).
   std::vector<float> y1(n * s1.out_size());
   std::vector<Bf16> y1_bf16(y1.size());
-  Conv2dForward<float, uint8_t>(s1, n, img.data(), s1.in_size(), 1.0f / 255, w1.data(), b1.data(), y1.data());
-  Conv2dForward<float, uint8_t>(s1, n, img.data(), s1.in_size(), 1.0f / 255, w1.data(), b1.data(), y1_bf16.data());
+  Conv2dForward<float, uint8_t>(s1, n, img.data(), s1.in_size(), 1.0f / 255, w1.data(), b1.data(), y1.data(), mode);
+  Conv2dForward<float, uint8_t>(s1, n, img.data(), s1.in_size(), 1.0f / 255, w1.data(), b1.data(), y1_bf16.data(), mode);
   std::vector<uint16_t> rounded(y1.size());
   RoundToBf16(y1.data(), static_cast<int64_t>(y1.size()), rounded.data());
   for (size_t i = 0; i < y1.size(); ++i) ASSERT_EQ(y1_bf16[i].bits, rounded[i]) << "conv1 output " << i;
@@ -311,9 +317,9 @@ TEST(Bf16Test, Conv2dWithBf16StorageIsTheRoundedFp32Path) {
   for (size_t i = 0; i < y1.size(); ++i) in_fp32[i] = static_cast<float>(y1_bf16[i]);
   std::vector<float> y_ref(n * s.out_size()), y(n * s.out_size());
   std::vector<Bf16> y_bf16(y.size());
-  Conv2dForward<float, float>(s, n, in_fp32.data(), s.in_size(), 1.0f, w.data(), b.data(), y_ref.data());
-  Conv2dForward<float, Bf16>(s, n, y1_bf16.data(), s.in_size(), 1.0f, w.data(), b.data(), y.data());
-  Conv2dForward<float, Bf16>(s, n, y1_bf16.data(), s.in_size(), 1.0f, w.data(), b.data(), y_bf16.data());
+  Conv2dForward<float, float>(s, n, in_fp32.data(), s.in_size(), 1.0f, w.data(), b.data(), y_ref.data(), mode);
+  Conv2dForward<float, Bf16>(s, n, y1_bf16.data(), s.in_size(), 1.0f, w.data(), b.data(), y.data(), mode);
+  Conv2dForward<float, Bf16>(s, n, y1_bf16.data(), s.in_size(), 1.0f, w.data(), b.data(), y_bf16.data(), mode);
   EXPECT_EQ(y, y_ref) << "Bf16 input";
   rounded.resize(y_ref.size());
   RoundToBf16(y_ref.data(), static_cast<int64_t>(y_ref.size()), rounded.data());
@@ -321,9 +327,9 @@ TEST(Bf16Test, Conv2dWithBf16StorageIsTheRoundedFp32Path) {
   std::vector<float> dw_ref(s.weight_size(), 0), db_ref(s.out_c, 0), din_ref(n * s.in_size(), 0);
   std::vector<float> dw(dw_ref), db(db_ref), din(din_ref);
   Conv2dBackward<float, float>(s, n, in_fp32.data(), s.in_size(), 1.0f, w.data(), dout.data(), dw_ref.data(),
-                               db_ref.data(), din_ref.data());
+                               db_ref.data(), din_ref.data(), mode);
   Conv2dBackward<float, Bf16>(s, n, y1_bf16.data(), s.in_size(), 1.0f, w.data(), dout.data(), dw.data(), db.data(),
-                              din.data());
+                              din.data(), mode);
   EXPECT_EQ(dw, dw_ref);
   EXPECT_EQ(db, db_ref);
   EXPECT_EQ(din, din_ref);
@@ -352,17 +358,17 @@ TEST(Bf16Test, LstmWithinRelativeBounds) {
     std::vector<float> gates, hp, cp, c, h, dgates, dx, dw_ih, dw_hh, db_ih, db_hh, dh0, dc0;
   };
   auto run = [&](bool bf16) {
-    const ScopedGemmMode mode({bf16, nullptr});
+    const LayerGemm mode = EveryProduct(bf16);
     Out o{std::vector<float>(N * G), std::vector<float>(N * H), std::vector<float>(N * H), std::vector<float>(N * H),
           std::vector<float>(N * H), std::vector<float>(N * G), std::vector<float>(N * s.in, 0),
           std::vector<float>(G * s.in, 0), std::vector<float>(G * H, 0), std::vector<float>(G, 0),
           std::vector<float>(G, 0), std::vector<float>(B * H, 0), std::vector<float>(B * H, 0)};
     const LstmCache<float> cache{o.gates.data(), o.hp.data(), o.cp.data(), o.c.data(), o.h.data()};
     LstmForward<float>(s, T, B, x.data(), starts.data(), h0.data(), c0.data(), w_ih.data(), w_hh.data(), b_ih.data(),
-                       b_hh.data(), cache);
+                       b_hh.data(), cache, mode);
     LstmBackward<float>(s, T, B, x.data(), starts.data(), w_ih.data(), w_hh.data(), cache, dh.data(), o.dgates.data(),
                         o.dx.data(), o.dw_ih.data(), o.dw_hh.data(), o.db_ih.data(), o.db_hh.data(), o.dh0.data(),
-                        o.dc0.data());
+                        o.dc0.data(), mode);
     return o;
   };
   const Out a = run(true), b = run(false);
@@ -382,9 +388,7 @@ TEST(Bf16Test, LstmWithinRelativeBounds) {
 struct NetRun {
   std::vector<float> logits, values, grads, final_h;
 };
-NetRun RunThesisNetwork(Precision precision, const std::vector<float>* params = nullptr) {
-  PolicyNetConfig cfg;
-  cfg.precision = precision;
+NetRun RunNetwork(PolicyNetConfig cfg, const std::vector<float>* params = nullptr) {
   cfg.init_seed = 21;
   PolicyNet net(cfg);
   Rng rng(22);
@@ -409,6 +413,11 @@ NetRun RunThesisNetwork(Precision precision, const std::vector<float>* params = 
   NetRun r{{net.logits(), net.logits() + N * A}, {net.values(), net.values() + N},
            {net.grads(), net.grads() + net.num_params()}, {net.final_h(), net.final_h() + B * H}};
   return r;
+}
+NetRun RunThesisNetwork(Precision precision, const std::vector<float>* params = nullptr) {
+  PolicyNetConfig cfg;
+  cfg.precision = precision;
+  return RunNetwork(cfg, params);
 }
 
 // The whole network compounds the products' rounding through ReLUs, the LSTM and back, and its
@@ -444,6 +453,57 @@ TEST(Bf16Test, ThesisNetworkOutputsAndEveryGradientWithinRelativeBounds) {
     worst = std::max(worst, e);
   }
   std::printf("[ info ] bf16 against fp32: logits %.4f, worst gradient tensor %.4f (relative L2)\n", logits, worst);
+}
+
+// network.bf16_parts: a part switched off runs its products in fp32, bit for bit as an fp32
+// network does, and the others stay bf16. The network of the shipped policies (a critic LSTM, a
+// 256-wide first head layer), so that the critic part has an LSTM of its own.
+TEST(Bf16Test, EachPartSwitchedOffRunsItsProductsInFp32) {
+  SKIP_WITHOUT_BF16();
+  auto run = [](Precision precision, Bf16Parts parts) {
+    PolicyNetConfig cfg;
+    cfg.critic_lstm = true;
+    cfg.head_hidden_first = 256;
+    cfg.precision = precision;
+    cfg.bf16_parts = parts;
+    return RunNetwork(cfg);
+  };
+  const NetRun fp32 = run(Precision::kFp32, {}), bf16 = run(Precision::kBf16, {});
+  ASSERT_NE(bf16.logits, fp32.logits);
+  ASSERT_NE(bf16.values, fp32.values);
+  const Bf16Parts none{false, false, false, false, false, false};
+  const NetRun off = run(Precision::kBf16, none);
+  EXPECT_EQ(off.logits, fp32.logits) << "every part off is fp32";
+  EXPECT_EQ(off.values, fp32.values);
+  EXPECT_EQ(off.grads, fp32.grads);
+
+  Bf16Parts actor_only = none;
+  actor_only.actor_head = true;
+  const NetRun actor = run(Precision::kBf16, actor_only);
+  EXPECT_NE(actor.logits, fp32.logits) << "the policy head is bf16";
+  EXPECT_EQ(actor.values, fp32.values) << "the value path is fp32";
+  Bf16Parts critic_only = none;
+  critic_only.critic = true;
+  critic_only.lstm_input = critic_only.lstm_recurrent = true;  // the critic's LSTM, and the actor's
+  const NetRun critic = run(Precision::kBf16, critic_only);
+  EXPECT_NE(critic.values, fp32.values) << "the value head and critic LSTM are bf16";
+  Bf16Parts recurrent_only = none;
+  recurrent_only.lstm_recurrent = true;
+  const NetRun recurrent = run(Precision::kBf16, recurrent_only);
+  EXPECT_NE(recurrent.logits, fp32.logits) << "the per-step products are bf16";
+  EXPECT_EQ(recurrent.values, fp32.values) << "the critic LSTM stays fp32 without the critic part";
+
+  Bf16Parts no_dw;
+  no_dw.weight_gradients = false;
+  const NetRun fp32_dw = run(Precision::kBf16, no_dw);
+  EXPECT_EQ(fp32_dw.logits, bf16.logits) << "the forward is the same bf16 forward";
+  EXPECT_EQ(fp32_dw.values, bf16.values);
+  EXPECT_NE(fp32_dw.grads, bf16.grads) << "the weight gradients are fp32";
+  Bf16Parts no_encoders;
+  no_encoders.encoders = false;
+  const NetRun fp32_enc = run(Precision::kBf16, no_encoders);
+  EXPECT_NE(fp32_enc.logits, bf16.logits);
+  EXPECT_NE(fp32_enc.logits, fp32.logits);
 }
 
 TEST(Bf16Test, TheParametersCopyFollowsEveryWriteThroughParams) {

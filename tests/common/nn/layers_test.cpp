@@ -30,7 +30,7 @@ TEST(LinearTest, ForwardIsXWtPlusB) {
   const std::vector<float> w = {1, 0, -1, 0.5, 0.5, 0};  // [2, 3]
   const std::vector<float> b = {0.25f, -1};
   std::vector<float> y(4);
-  LinearForward<float>(s, 2, x.data(), w.data(), b.data(), y.data());
+  LinearForward<float>(s, 2, x.data(), w.data(), b.data(), y.data(), kFp32Gemm);
   EXPECT_FLOAT_EQ(y[0], 1 - 3 + 0.25f);
   EXPECT_FLOAT_EQ(y[1], 0.5f + 1 - 1);
   EXPECT_FLOAT_EQ(y[2], -1 - 1 + 0.25f);
@@ -45,12 +45,12 @@ TEST(LinearTest, BackwardMatchesFiniteDifferences) {
   const auto r = RandomVector(n * s.out, rng);  // loss = Σ r ⊙ y
   std::vector<double> y(n * s.out);
   auto loss = [&] {
-    LinearForward<double>(s, n, x.data(), w.data(), b.data(), y.data());
+    LinearForward<double>(s, n, x.data(), w.data(), b.data(), y.data(), kFp32Gemm);
     return Dot(r, y.data());
   };
   std::vector<double> dx(x.size(), 0.5), dw(w.size(), 0.0), db(b.size(), 0.0);  // dx starts nonzero: +=
   loss();
-  LinearBackward<double>(s, n, x.data(), w.data(), r.data(), dx.data(), dw.data(), db.data());
+  LinearBackward<double>(s, n, x.data(), w.data(), r.data(), dx.data(), dw.data(), db.data(), kFp32Gemm);
   for (auto& v : dx) v -= 0.5;
   EXPECT_TRUE(GradientMatches("dx", CheckGradient(x.data(), x.size(), dx.data(), loss)));
   EXPECT_TRUE(GradientMatches("dw", CheckGradient(w.data(), w.size(), dw.data(), loss)));
@@ -66,11 +66,11 @@ TEST(GemmTest, SplitProductsEqualTheDirectProduct) {
     ASSERT_GT(double(m) * k * n, kParallelWork);
     const auto a = RandomVector(m * k, rng), bt = RandomVector(n * k, rng);  // a [m, k], bt [n, k]
     std::vector<double> c(m * n, 1.0);
-    Gemm(Mat(c.data(), m, n), Mat(a.data(), m, k), Mat(bt.data(), n, k).transpose(), true);
+    Gemm(Mat(c.data(), m, n), Mat(a.data(), m, k), Mat(bt.data(), n, k).transpose(), true, GemmMode{});
     const MatR<double> ref = MatR<double>::Ones(m, n) + Mat(a.data(), m, k) * Mat(bt.data(), n, k).transpose();
     EXPECT_LT((Mat(c.data(), m, n) - ref).cwiseAbs().maxCoeff(), 1e-10) << m << "x" << n;
     std::vector<double> ct(n * m);
-    Gemm(Mat(ct.data(), n, m), Mat(bt.data(), n, k), Mat(a.data(), m, k).transpose(), false);
+    Gemm(Mat(ct.data(), n, m), Mat(bt.data(), n, k), Mat(a.data(), m, k).transpose(), false, GemmMode{});
     EXPECT_LT((Mat(ct.data(), n, m) - ref.transpose() + MatR<double>::Ones(n, m)).cwiseAbs().maxCoeff(), 1e-10);
   }
 }
@@ -127,7 +127,7 @@ TEST(Conv2dTest, ForwardMatchesDirectConvolution) {
     const auto in = RandomVector(n * s.in_size(), rng), w = RandomVector(s.weight_size(), rng),
                b = RandomVector(s.out_c, rng);
     std::vector<double> out(n * s.out_size());
-    Conv2dForward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), b.data(), out.data());
+    Conv2dForward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), b.data(), out.data(), kFp32Gemm);
     const auto ref = NaiveConv(s, n, in, w, b);
     double max_err = 0;
     for (size_t i = 0; i < ref.size(); ++i) max_err = std::max(max_err, std::abs(ref[i] - out[i]));
@@ -143,13 +143,13 @@ TEST(Conv2dTest, BackwardMatchesFiniteDifferences) {
   const auto r = RandomVector(n * s.out_size(), rng);
   std::vector<double> out(n * s.out_size());
   auto loss = [&] {
-    Conv2dForward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), b.data(), out.data());
+    Conv2dForward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), b.data(), out.data(), kFp32Gemm);
     return Dot(r, out.data());
   };
   std::vector<double> din(in.size(), 0.0), dw(w.size(), 0.0), db(b.size(), 0.0);
   loss();
   Conv2dBackward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), r.data(), dw.data(), db.data(),
-                                 din.data());
+                                 din.data(), kFp32Gemm);
   EXPECT_TRUE(GradientMatches("din", CheckGradient(in.data(), in.size(), din.data(), loss)));
   EXPECT_TRUE(GradientMatches("dw", CheckGradient(w.data(), w.size(), dw.data(), loss)));
   EXPECT_TRUE(GradientMatches("db", CheckGradient(b.data(), b.size(), db.data(), loss)));
@@ -163,12 +163,12 @@ TEST(Conv2dTest, ParallelBackwardEqualsSumOfSerialPerSampleBackwards) {
              dout = RandomVector(n * s.out_size(), rng);
   std::vector<double> din(in.size(), 0.0), dw(w.size(), 0.0), db(s.out_c, 0.0);
   Conv2dBackward<double, double>(s, n, in.data(), s.in_size(), 1.0, w.data(), dout.data(), dw.data(), db.data(),
-                                 din.data());
+                                 din.data(), kFp32Gemm);
   std::vector<double> din1(in.size(), 0.0), dw1(w.size(), 0.0), db1(s.out_c, 0.0);
   for (int64_t i = 0; i < n; ++i)  // one sample at a time: the serial path
     Conv2dBackward<double, double>(s, 1, in.data() + i * s.in_size(), s.in_size(), 1.0, w.data(),
                                    dout.data() + i * s.out_size(), dw1.data(), db1.data(),
-                                   din1.data() + i * s.in_size());
+                                   din1.data() + i * s.in_size(), kFp32Gemm);
   double e_in = 0, e_w = 0, e_b = 0;
   for (size_t i = 0; i < din.size(); ++i) e_in = std::max(e_in, std::abs(din[i] - din1[i]));
   for (size_t i = 0; i < dw.size(); ++i) e_w = std::max(e_w, std::abs(dw[i] - dw1[i]));
@@ -190,18 +190,18 @@ TEST(Conv2dTest, Uint8InputIsScaledAndStrided) {
   auto w = RandomVector(s.weight_size(), rng);
   const auto b = RandomVector(s.out_c, rng);
   std::vector<double> out(n * s.out_size());
-  Conv2dForward<double, uint8_t>(s, n, obs.data() + 144, stride, 1.0 / 255, w.data(), b.data(), out.data());
+  Conv2dForward<double, uint8_t>(s, n, obs.data() + 144, stride, 1.0 / 255, w.data(), b.data(), out.data(), kFp32Gemm);
   const auto ref = NaiveConv(s, n, in, w, b);
   for (size_t i = 0; i < ref.size(); ++i) EXPECT_NEAR(out[i], ref[i], 1e-12);
   // Weight gradient from uint8 input.
   const auto r = RandomVector(n * s.out_size(), rng);
   auto loss = [&] {
-    Conv2dForward<double, uint8_t>(s, n, obs.data() + 144, stride, 1.0 / 255, w.data(), b.data(), out.data());
+    Conv2dForward<double, uint8_t>(s, n, obs.data() + 144, stride, 1.0 / 255, w.data(), b.data(), out.data(), kFp32Gemm);
     return Dot(r, out.data());
   };
   std::vector<double> dw(w.size(), 0.0), db(b.size(), 0.0);
   Conv2dBackward<double, uint8_t>(s, n, obs.data() + 144, stride, 1.0 / 255, w.data(), r.data(), dw.data(),
-                                  db.data(), nullptr);
+                                  db.data(), nullptr, kFp32Gemm);
   EXPECT_TRUE(GradientMatches("dw", CheckGradient(w.data(), w.size(), dw.data(), loss)));
 }
 
@@ -233,7 +233,7 @@ struct LstmFixture {
   LstmCache<double> cache() { return {gates.data(), hp.data(), cp.data(), c.data(), h.data()}; }
   void Forward() {
     LstmForward<double>(s, steps, batch, x.data(), starts.data(), h0.data(), c0.data(), wih.data(), whh.data(),
-                        bih.data(), bhh.data(), cache());
+                        bih.data(), bhh.data(), cache(), kFp32Gemm);
   }
 };
 
@@ -295,7 +295,7 @@ TEST(LstmTest, BackwardMatchesFiniteDifferences) {
       dbih(f.bih.size(), 0.0), dbhh(f.bhh.size(), 0.0), dh0(f.h0.size(), 0.0), dc0(f.c0.size(), 0.0);
   LstmBackward<double>(f.s, f.steps, f.batch, f.x.data(), f.starts.data(), f.wih.data(), f.whh.data(), f.cache(),
                        r.data(), dgates.data(), dx.data(), dwih.data(), dwhh.data(), dbih.data(), dbhh.data(),
-                       dh0.data(), dc0.data());
+                       dh0.data(), dc0.data(), kFp32Gemm);
   EXPECT_TRUE(GradientMatches("dx", CheckGradient(f.x.data(), f.x.size(), dx.data(), loss)));
   EXPECT_TRUE(GradientMatches("dw_ih", CheckGradient(f.wih.data(), f.wih.size(), dwih.data(), loss)));
   EXPECT_TRUE(GradientMatches("dw_hh", CheckGradient(f.whh.data(), f.whh.size(), dwhh.data(), loss)));
@@ -364,14 +364,14 @@ TEST(MlpHeadTest, BackwardMatchesFiniteDifferences) {
   const auto r = RandomVector(n * s.out, rng);
   std::vector<double> hidden(n * s.hidden), y(n * s.out), dhidden(n * s.hidden);
   auto loss = [&] {
-    MlpHeadForward<double>(s, n, x.data(), w1.data(), b1.data(), w2.data(), b2.data(), hidden.data(), y.data());
+    MlpHeadForward<double>(s, n, x.data(), w1.data(), b1.data(), w2.data(), b2.data(), hidden.data(), y.data(), kFp32Gemm);
     return Dot(r, y.data());
   };
   loss();
   std::vector<double> dx(x.size(), 0.0), dw1(w1.size(), 0.0), db1(b1.size(), 0.0), dw2(w2.size(), 0.0),
       db2(b2.size(), 0.0);
   MlpHeadBackward<double>(s, n, x.data(), w1.data(), w2.data(), hidden.data(), r.data(), dhidden.data(), dx.data(),
-                          dw1.data(), db1.data(), dw2.data(), db2.data());
+                          dw1.data(), db1.data(), dw2.data(), db2.data(), kFp32Gemm);
   EXPECT_TRUE(GradientMatches("dx", CheckGradient(x.data(), x.size(), dx.data(), loss)));
   EXPECT_TRUE(GradientMatches("dw1", CheckGradient(w1.data(), w1.size(), dw1.data(), loss)));
   EXPECT_TRUE(GradientMatches("db1", CheckGradient(b1.data(), b1.size(), db1.data(), loss)));

@@ -6,6 +6,7 @@
 
 #include "common/config/text_config.h"
 #include "common/nn/network_config.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 namespace {
@@ -56,6 +57,25 @@ TEST(PpoConfigTest, ErrorsNameTheField) {
   RunConfig net;
   ApplyOverride("network.image_size=20", &net);
   EXPECT_THROW(nn::ValidateNetwork(net.network()), ConfigError);
+}
+
+// network.bf16_parts: every part bf16 by default; each --set reaches its own field of the
+// network's shape, and nothing else.
+TEST(PpoConfigTest, Bf16PartsDefaultOnAndEachOverrideReachesItsPart) {
+  const nn::Bf16Parts all = nn::FromProto(RunConfig().network()).bf16_parts;
+  for (const bool on : {all.encoders, all.lstm_input, all.lstm_recurrent, all.actor_head, all.critic,
+                        all.weight_gradients})
+    EXPECT_TRUE(on);
+  const char* names[] = {"encoders", "lstm_input", "lstm_recurrent", "actor_head", "critic", "weight_gradients"};
+  for (int i = 0; i < 6; ++i) {
+    RunConfig run;
+    ApplyOverride(std::string("network.bf16_parts.") + names[i] + "=false", &run);
+    const nn::Bf16Parts p = nn::FromProto(run.network()).bf16_parts;
+    const bool got[] = {p.encoders, p.lstm_input, p.lstm_recurrent, p.actor_head, p.critic, p.weight_gradients};
+    for (int j = 0; j < 6; ++j) EXPECT_EQ(got[j], j != i) << names[i] << " off, " << names[j];
+  }
+  RunConfig bad;
+  EXPECT_THROW(ApplyOverride("network.bf16_parts.lstm=false", &bad), ConfigError);
 }
 
 }  // namespace
