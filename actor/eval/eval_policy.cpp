@@ -13,6 +13,7 @@
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
 #include "common/random.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 namespace {

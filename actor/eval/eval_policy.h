@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "actor/env/search_env.h"
-#include "proto/config.pb.h"
+#include "common/config/config_fwd.h"
 
 namespace qs {
 

@@ -2,9 +2,10 @@
 
 #include <mutex>
 
+#include "common/config/env_config.h"
 #include "common/error.h"
 #include "common/thread_pool.h"
-#include "common/config/env_config.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 

@@ -20,10 +20,11 @@
 #include "common/nn/network_config.h"
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
+#include "common/rollout/rollout_chunk.h"
 #include "common/transport/reader.h"
 #include "common/transport/signal_shutdown.h"
 #include "common/transport/writer.h"
-#include "common/rollout/rollout_chunk.h"
+#include "proto/config.pb.h"
 #include "proto/episode.pb.h"
 #include "proto/status.pb.h"
 

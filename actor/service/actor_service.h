@@ -20,8 +20,8 @@
 #include <memory>
 #include <string>
 
+#include "common/config/config_fwd.h"
 #include "common/transport/participant.h"
-#include "proto/config.pb.h"
 
 namespace qs {
 

@@ -11,6 +11,7 @@
 #include "common/config/text_config.h"
 #include "common/nn/network_config.h"
 #include "common/transport/transport_config.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 

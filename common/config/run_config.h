@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "proto/config.pb.h"
+#include "common/config/config_fwd.h"
 
 namespace qs {
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/nn/network_config.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 namespace {

@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <string>
 
+#include "common/config/config_fwd.h"
 #include "common/rollout/obs_codec.h"
 #include "common/rollout/rollout_batch.h"
-#include "proto/config.pb.h"
 #include "proto/rollout.pb.h"
 
 namespace qs {

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "common/nn/weights_io.h"
 #include "learner/service/metrics_log.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 

@@ -6,10 +6,10 @@
 #include <cstdint>
 #include <string>
 
+#include "common/config/config_fwd.h"
 #include "learner/checkpoint_store.h"
 #include "learner/ppo/ppo_updater.h"
 #include "learner/service/run_folder.h"
-#include "proto/config.pb.h"
 
 namespace qs {
 

@@ -6,6 +6,7 @@
 
 #include "common/config/text_config.h"
 #include "common/error.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 

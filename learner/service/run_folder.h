@@ -11,7 +11,7 @@
 
 #include <string>
 
-#include "proto/config.pb.h"
+#include "common/config/config_fwd.h"
 
 namespace qs {
 

@@ -8,8 +8,11 @@ validation worlds (200 episodes from seeds.validation_base, 60001), each through
 then evaluated on the evaluation worlds, seeds 1-200, to confirm. The checkpoint is chosen on the
 validation worlds only, so that the confirming figure carries no selection. Its time is the
 learner's wall-clock at that update (metrics.jsonl's wall_time_s), so evaluating after the run
-does not slow the clock being measured. Prints one JSON line; evaluations go to
-RUN/time-to-result/ and one already there is read, not run again.
+does not slow the clock being measured. A run that was paused (its process group stopped with
+SIGSTOP and continued with SIGCONT, say around a build on the same cores) gives the log of its pauses
+with --pauses: the seconds paused before a checkpoint was written (the file's modification time) are
+taken off its wall-clock. Prints one JSON line; evaluations go to RUN/time-to-result/ and one already
+there is read, not run again.
 """
 import glob
 import json
@@ -34,6 +37,39 @@ def add_arguments(ap):
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--bin", default="build/release/bin")
     ap.add_argument("--thesis", default=records.THESIS_RESULTS)
+    ap.add_argument("--pauses", metavar="FILE",
+                    help="the run's pauses: lines 'stop T' and 'cont T', T in seconds since the epoch, in pairs")
+
+
+def read_pauses(path):
+    """[(stop, cont)] from a pause log; InputError naming the line for anything else."""
+    pauses, stop = [], None
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            parts = line.split()
+            if not parts:
+                continue
+            try:
+                kind, t = parts[0], float(parts[1])
+                if len(parts) != 2 or kind not in ("stop", "cont"):
+                    raise ValueError
+            except (ValueError, IndexError):
+                raise InputError(f"{path}:{n}: {line.strip()!r}: expected 'stop T' or 'cont T'") from None
+            if (kind == "stop") != (stop is None) or (kind == "cont" and t < stop):
+                raise InputError(f"{path}:{n}: {line.strip()!r}: stops and conts must alternate, in time order")
+            if kind == "stop":
+                stop = t
+            else:
+                pauses.append((stop, t))
+                stop = None
+    if stop is not None:
+        raise InputError(f"{path}: ends with a stop: the run is still paused")
+    return pauses
+
+
+def paused_before(pauses, t):
+    """Seconds paused before time t (a pause t falls inside counts up to t)."""
+    return sum(max(0.0, min(cont, t) - stop) for stop, cont in pauses if stop < t)
 
 
 def goals(thesis, scenario):
@@ -88,6 +124,7 @@ def run(args):
     clock = {m["policy_version"]: (m["wall_time_s"], m["env_steps"])
              for m in records.read_metrics(os.path.join(args.run_dir, "metrics.jsonl"))}
     goal = goals(records.thesis_figures(args.thesis), args.scenario)
+    pauses = read_pauses(args.pauses) if args.pauses else []
     tried = 0
     for ckpt in ckpts[args.every - 1::args.every]:
         version = int(re.search(r"ckpt-(\d+)\.pb$", ckpt).group(1))
@@ -99,9 +136,11 @@ def run(args):
             continue
         confirm = evaluate(args, ckpt, version, 1)
         wall, steps = clock[version]
+        paused = paused_before(pauses, os.path.getmtime(ckpt))
         print(json.dumps({"run": os.path.basename(os.path.normpath(args.run_dir)), "scenario": args.scenario,
                           "goals": dict(zip(("success_256_above", "success_512_at_least", "steps_at_most"), goal)),
-                          "checkpoint_version": version, "env_steps": steps, "wall_s": round(wall, 1),
+                          "checkpoint_version": version, "env_steps": steps, "wall_s": round(wall - paused, 1),
+                          "paused_s": round(paused, 1),
                           "validation": figures(validation), "evaluation": figures(confirm),
                           "confirmed": meets(confirm, goal), "checkpoints_evaluated": tried}))
         return

@@ -7,6 +7,7 @@
 #include "common/nn/policy_net.h"
 #include "common/nn/weights_io.h"
 #include "deploy/apps/bench/report.h"
+#include "proto/config.pb.h"
 
 namespace qs::bench {
 

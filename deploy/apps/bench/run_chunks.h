@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "common/config/config_fwd.h"
 #include "common/rollout/rollout_batch.h"
-#include "proto/config.pb.h"
 
 namespace qs::bench {
 

@@ -9,6 +9,7 @@
 #include "common/config/scenario.h"
 #include "common/error.h"
 #include "deploy/apps/export/policy_metadata.h"
+#include "proto/config.pb.h"
 
 namespace qs::exporter {
 

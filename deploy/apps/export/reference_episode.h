@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "common/config/config_fwd.h"
 #include "common/nn/policy_net.h"
-#include "proto/config.pb.h"
 
 namespace qs::exporter {
 

@@ -10,6 +10,7 @@
 #include "common/config/run_config.h"
 #include "common/config/scenario.h"
 #include "common/config/text_config.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 namespace {

@@ -13,6 +13,7 @@
 #include "actor/service/rollout_collector.h"
 #include "common/config/scenario.h"
 #include "common/rollout/rollout_chunk.h"
+#include "proto/config.pb.h"
 #include "tests/reference/reference_config.h"
 
 namespace qs {

@@ -1,7 +1,9 @@
 """qs-analysis time-to-result with stand-in qs-export and qs-eval: the first kept checkpoint that
 meets the scenario's goals on the validation worlds is confirmed on seeds 1-200 and timed by the
 learner's clock at its update; one that misses a single goal is passed over; evaluations that exist
-are read, not run again; a run without checkpoints, or none that meets the goals, says so."""
+are read, not run again; a run without checkpoints, or none that meets the goals, says so; the
+seconds a paused run spent stopped before its checkpoint are taken off, and a bad pause log is
+named."""
 import json
 import os
 import stat
@@ -86,3 +88,22 @@ def test_bad_input_is_named(qs_analysis, bin_dir, tmp_path):
     assert done.returncode == 1 and "no checkpoints" in done.stderr
     nobin = qs_analysis("time-to-result", empty, "--scenario", "multi-room", "--bin", tmp_path / "nothing")
     assert nobin.returncode == 2 and "no qs-eval there" in nobin.stderr
+
+
+def test_pauses_before_the_checkpoint_are_taken_off_its_clock(qs_analysis, bin_dir, run_dir, tmp_path):
+    ckpt = run_dir / "checkpoints" / f"ckpt-{70:012d}.pb"
+    os.utime(ckpt, (1000.0, 1000.0))  # written at t = 1000
+    log = tmp_path / "pauses.txt"
+    # 30 s before it, 8 s of a pause it fell inside (990-1010), one after it.
+    log.write_text("stop 100.5\ncont 130.5\nstop 992\ncont 1010\nstop 2000\ncont 2500\n")
+    done = qs_analysis("time-to-result", run_dir, "--scenario", "multi-room", "--bin", bin_dir, "--pauses", log)
+    assert done.returncode == 0, done.stderr
+    r = json.loads(done.stdout)
+    assert r["checkpoint_version"] == 70 and r["paused_s"] == 38.0 and r["wall_s"] == 105.0 - 38.0
+    for text, problem in (("stop 1\nstop 2\n", "must alternate"), ("cont 1\n", "must alternate"),
+                          ("stop 5\ncont 4\n", "must alternate"), ("pause 1\n", "expected 'stop T'"),
+                          ("stop x\n", "expected 'stop T'"), ("stop 1\n", "still paused")):
+        log.write_text(text)
+        bad = qs_analysis("time-to-result", run_dir, "--scenario", "multi-room", "--bin", bin_dir, "--pauses", log)
+        assert bad.returncode == 1 and problem in bad.stderr, (text, bad.stderr)
+        assert str(log) in bad.stderr

@@ -9,11 +9,12 @@
 #include <filesystem>
 #include <map>
 
+#include "common/io/temp_dir.h"
 #include "common/nn/policy_net.h"
 #include "deploy/apps/export/policy_metadata.h"
 #include "deploy/apps/export/policy_onnx.h"
+#include "proto/config.pb.h"
 #include "tests/deploy/apps/export/export_check.h"
-#include "common/io/temp_dir.h"
 
 namespace qs::exporter {
 namespace {

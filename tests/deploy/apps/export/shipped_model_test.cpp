@@ -9,10 +9,11 @@
 
 #include "common/config/run_config.h"
 #include "common/config/text_config.h"
+#include "common/io/temp_dir.h"
 #include "common/nn/weights_io.h"
 #include "deploy/apps/export/policy_onnx.h"
+#include "proto/config.pb.h"
 #include "tests/deploy/apps/export/export_check.h"
-#include "common/io/temp_dir.h"
 
 namespace qs::exporter {
 namespace {
