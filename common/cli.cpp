@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -45,6 +46,12 @@ void CommandLine::AddSwitch(const std::string& name, const std::string& help) {
 void CommandLine::AddRunConfigFlags() {
   AddFlag("--config", "FILE", "run preset, protobuf text format (deploy/configs/*.pbtxt)");
   AddRepeated("--set", "KEY=VALUE", "override one config field, e.g. --set env.belief.l_emp=-1.5 (repeatable)");
+}
+
+bool CommandLine::ParseUnlessHelp(int argc, char** argv) {
+  Parse(argc, argv);
+  if (help_) std::cout << Usage();
+  return !help_;
 }
 
 void CommandLine::Parse(int argc, char** argv) {
@@ -100,7 +107,7 @@ std::string CommandLine::Usage() const {
   }
   std::string help = "  --help";
   help.resize(28, ' ');
-  os << help << " this text\n";
+  os << help << " this text\n" << usage_note_;
   return os.str();
 }
 

@@ -3,8 +3,7 @@
 //   CommandLine cli("qs-render", "writes pictures of generated worlds");
 //   cli.AddFlag("--seed", "S", "world seed", "1");
 //   cli.AddRunConfigFlags();            // --config FILE, --set key.path=value (repeatable)
-//   cli.Parse(argc, argv);              // ConfigError "--seedd: unknown flag (see --help)"
-//   if (cli.help()) { std::cout << cli.Usage(); return 0; }
+//   if (!cli.ParseUnlessHelp(argc, argv)) return 0;  // ConfigError "--seedd: unknown flag (see --help)"
 //   const uint64_t seed = cli.GetU64("--seed");
 //   RunConfig cfg = cli.LoadRunConfig(); // preset file (if any) + overrides, in order
 #pragma once
@@ -39,6 +38,10 @@ class CommandLine {
   // ConfigError for an unknown flag, a missing value or a repeated single flag. Arguments not
   // starting with "--" are positional.
   void Parse(int argc, char** argv);
+  // Parse(), then false once --help has printed Usage() to stdout: the binary then exits 0.
+  [[nodiscard]] bool ParseUnlessHelp(int argc, char** argv);
+  // Text Usage() prints after the flags: positional arguments, subcommands.
+  void AddUsageNote(const std::string& text) { usage_note_ += text; }
 
   bool help() const { return help_; }
   std::string Usage() const;
@@ -71,7 +74,7 @@ class CommandLine {
     std::string metavar, help, default_value;
     bool repeated = false, is_switch = false;
   };
-  std::string program_, summary_;
+  std::string program_, summary_, usage_note_;
   std::vector<std::string> order_;
   std::map<std::string, Flag> flags_;
   std::map<std::string, std::vector<std::string>> values_;

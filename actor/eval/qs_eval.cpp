@@ -44,11 +44,7 @@ int Main(int argc, char** argv) {
   cli.AddSwitch("--trace", "also write steps.csv: every step's action, pose and, for an invalid action, what it hit");
   cli.AddRunConfigFlags();
   cli.AddLogLevelFlag();
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage();
-    return 0;
-  }
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("qs-eval", cli.Get("--log-level"));
   SetNiceness(cli.GetInt("--nice"));  // before any evaluation thread exists
   const auto& pos = cli.positional();

@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <cstring>
-#include <iostream>
 
 #include "actor/service/actor_service.h"
 #include "common/cli.h"
@@ -28,11 +27,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--nice", "N", "scheduling niceness, 0..19 (qs-train gives 10: see deploy/apps/train/launcher.h)", "0");
   cli.AddLogLevelFlag();
   AddTransportFlags(&cli);
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage();
-    return 0;
-  }
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   if (!cli.Has("--run")) throw ConfigError("--run: required (the run id to join)");
   ActorOptions opt;
   opt.run_id = cli.Get("--run");

@@ -12,7 +12,6 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -84,11 +83,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--out", "DIR", "output folder", "runs/render");
   cli.AddRunConfigFlags();
   cli.AddLogLevelFlag();
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage();
-    return 0;
-  }
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("qs-render", cli.Get("--log-level"));
   RunConfig cfg = cli.LoadRunConfig();
   const uint64_t seed = cli.GetU64("--seed");

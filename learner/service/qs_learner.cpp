@@ -1,6 +1,5 @@
 // qs-learner: the learner service of one run (learner/service/learner_service.h).
 #include <filesystem>
-#include <iostream>
 
 #include "common/cli.h"
 #include "common/config/text_config.h"
@@ -27,11 +26,7 @@ int Main(int argc, char** argv) {
                 "train on chunks from `qs-replay publish`: any policy version accepted, nothing recorded");
   cli.AddLogLevelFlag();
   AddTransportFlags(&cli);
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage();
-    return 0;
-  }
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("learner", cli.Get("--log-level"));
   LearnerOptions opt;
   opt.resume = cli.GetSwitch("--resume");

@@ -1,7 +1,5 @@
 #include "deploy/apps/bench/bench_cli.h"
 
-#include <cstdio>
-
 #include "common/logging.h"
 
 namespace qs::bench {
@@ -12,11 +10,7 @@ bool ParseSubcommand(CommandLine* cli, const std::vector<std::string>& args) {
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_s) argv.push_back(a.data());
-  cli->Parse(static_cast<int>(argv.size()), argv.data());
-  if (cli->help()) {
-    std::printf("%s", cli->Usage().c_str());
-    return false;
-  }
+  if (!cli->ParseUnlessHelp(static_cast<int>(argv.size()), argv.data())) return false;
   SetupLogging("qs-bench", cli->Get("--log-level"));
   return true;
 }

@@ -17,7 +17,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 
 #include <omp.h>
 
@@ -107,13 +106,10 @@ int Main(int argc, char** argv) {
   cli.AddSwitch("--fp16", "weights: store the parameters in fp16 (models/ ships that form)");
   cli.AddRunConfigFlags();
   cli.AddLogLevelFlag();
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage();
-    std::cout << "\ncommands:\n  weights IN OUT [--fp16]    the weights of a checkpoint (ckpt-*.pb) or weights file IN as a weights file OUT\n"
-                 "  info WEIGHTS               what a weights file holds: version, parameters and their precision, layout\n";
-    return 0;
-  }
+  cli.AddUsageNote(
+      "\ncommands:\n  weights IN OUT [--fp16]    the weights of a checkpoint (ckpt-*.pb) or weights file IN as a weights file OUT\n"
+      "  info WEIGHTS               what a weights file holds: version, parameters and their precision, layout\n");
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("qs-export", cli.Get("--log-level"));
   if (!cli.positional().empty()) {
     const std::vector<std::string>& pos = cli.positional();

@@ -9,7 +9,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <iostream>
 #include <map>
 #include <string>
 
@@ -64,11 +63,7 @@ int Main(int argc, char** argv) {
   cli.AddFlag("--timeout", "S", "with --once: give up after S seconds (exit 1)", "60");
   cli.AddLogLevelFlag("warn");
   AddTransportFlags(&cli);
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage();
-    return 0;
-  }
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   if (!cli.Has("--run")) throw ConfigError("--run: required (the run id to watch)");
   const std::string run = cli.Get("--run");
   ValidateRunId(run, "--run");

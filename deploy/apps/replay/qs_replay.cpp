@@ -49,11 +49,8 @@ int Stats(int argc, char** argv) {
   cli.AddSwitch("--json", "one JSON object instead of text");
   cli.AddSwitch("--list-episodes", "also list every episode (the A/E/N ids render takes)");
   cli.AddLogLevelFlag();
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage() << "positional: PATH... rollout files or folders of them\n";
-    return 0;
-  }
+  cli.AddUsageNote("positional: PATH... rollout files or folders of them\n");
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("qs-replay", cli.Get("--log-level"));
   const RolloutStats st = ComputeRolloutStats(Paths(cli, "stats"));
   const bool episodes = cli.GetSwitch("--list-episodes");
@@ -78,11 +75,8 @@ int Publish(int argc, char** argv) {
   cli.AddFlag("--wait", "S", "seconds to wait for a reader", "60");
   cli.AddLogLevelFlag();
   AddTransportFlags(&cli);
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage() << "positional: PATH... rollout files or folders of them\n";
-    return 0;
-  }
+  cli.AddUsageNote("positional: PATH... rollout files or folders of them\n");
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("replay", cli.Get("--log-level"));
   PublishOptions opt;
   opt.run = Require(cli, "--run", "the run id of the learner to feed");
@@ -117,11 +111,7 @@ int Record(int argc, char** argv) {
   cli.AddFlag("--wait", "S", "give up if the run's config has not arrived after S seconds (0: wait)", "0");
   cli.AddLogLevelFlag();
   AddTransportFlags(&cli);
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage();
-    return 0;
-  }
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("recorder", cli.Get("--log-level"));
   RecordOptions opt;
   opt.run = Require(cli, "--run", "the run id to record");
@@ -157,11 +147,8 @@ int Render(int argc, char** argv) {
   cli.AddFlag("--out", "FILE.mp4", "the video to write");
   cli.AddFlag("--fps", "F", "frames per second", "10");
   cli.AddLogLevelFlag();
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage() << "positional: PATH... rollout files or folders of them\n";
-    return 0;
-  }
+  cli.AddUsageNote("positional: PATH... rollout files or folders of them\n");
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("qs-replay", cli.Get("--log-level"));
   RenderOptions opt;
   opt.episode = ParseEpisodeRef(Require(cli, "--episode", "which episode, as A/E/N"));

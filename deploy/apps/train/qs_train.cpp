@@ -11,7 +11,6 @@
 #include <climits>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 
 #include "common/cli.h"
 #include "common/config/run_config.h"
@@ -66,11 +65,7 @@ int Main(int argc, char** argv) {
                 "DDS Security: make the run's keystore (<runs-dir>/NAME/keystore, or --keystore) with qs-keys and "
                 "start every child with its own identity");
   AddTransportFlags(&cli);
-  cli.Parse(argc, argv);
-  if (cli.help()) {
-    std::cout << cli.Usage();
-    return 0;
-  }
+  if (!cli.ParseUnlessHelp(argc, argv)) return 0;
   SetupLogging("qs-train", cli.Get("--log-level"));
   const bool resume = cli.GetSwitch("--resume");
   const std::string warm_start = cli.Get("--warm-start");
