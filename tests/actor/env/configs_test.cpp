@@ -102,6 +102,20 @@ TEST(RunPresetsTest, ScenarioPresetsTrainTheShippedPoliciesNetwork) {
   }
 }
 
+// The scenario presets' recipe (docs/training.md, "The recipe"): return scaling where it was
+// measured to reach the thesis's results sooner (single-room: three seeds; multi-room: the
+// time-to-result run), set in the preset, so that it does not follow the schema's default.
+TEST(RunPresetsTest, ScenarioPresetsScaleRewardsWhereMeasured) {
+  for (const auto& [scenario, scaled] : {std::pair{"single-room", true}, std::pair{"multi-room", true},
+                                         std::pair{"varying-doorway", false}}) {
+    RunConfig cfg;
+    LoadConfigFile(std::string("deploy/configs/") + scenario + ".pbtxt", &cfg);
+    EXPECT_EQ(cfg.ppo().has_normalize_reward(), scaled) << scenario;
+    EXPECT_EQ(cfg.ppo().normalize_reward(), scaled) << scenario;
+    EXPECT_EQ(cfg.network().precision(), "fp32") << scenario;
+  }
+}
+
 // deploy/configs/thesis/ pins the thesis's recipe field by field, so that a change of the project's
 // defaults (a faster recipe) leaves them the thesis's: Table 4.1's PPO, fp32, no reward scaling.
 TEST(RunPresetsTest, ThesisPresetsPinTheRecipeOfTable41) {
