@@ -23,6 +23,7 @@
 #include "common/config/scenario.h"
 #include "common/config/text_config.h"
 #include "common/error.h"
+#include "common/json.h"
 #include "common/config/env_config.h"
 
 namespace qs {
@@ -180,6 +181,47 @@ std::string Compare(const CompareOptions& o, std::vector<std::string>* warnings)
   }
   dir.Commit();
   return md;
+}
+
+EvaluateResult Pool(const PoolOptions& o) {
+  if (o.dirs.empty()) throw ConfigError("pool: give the evaluation folders of one method's training seeds");
+  if (o.name.empty()) throw ConfigError("pool: --name NAME: required (the pooled method's name)");
+  std::vector<MethodResult> parts;
+  for (const auto& d : o.dirs) {
+    for (const auto& p : parts)
+      if (std::filesystem::equivalent(p.dir, d)) throw ConfigError("pool: " + d + " is given twice");
+    parts.push_back(LoadMethodResult(d));
+  }
+  const MethodResult& first = parts.front();
+  std::vector<EpisodeRecord> records;
+  std::string from;
+  for (const MethodResult& m : parts) {
+    // Pooling is for training seeds of one method: every part must have played the same worlds,
+    // or the pooled rate would mix world sets that the tests then compare as one.
+    auto differs = [&](const std::string& what) {
+      return ConfigError("pool: " + m.dir + " " + what + " " + first.dir +
+                         "; pool only one method's training seeds evaluated on the same worlds");
+    };
+    if (m.id.scenario != first.id.scenario) throw differs("is of scenario " + m.id.scenario + ", not " + first.id.scenario + " as");
+    if (m.id.beta != first.id.beta) throw differs("has another success threshold (beta) than");
+    if (m.summary.budget != first.summary.budget) throw differs("has another budget than");
+    bool same_seeds = m.records.size() == first.records.size();
+    for (size_t i = 0; same_seeds && i < m.records.size(); ++i) same_seeds = m.records[i].seed == first.records[i].seed;
+    if (!same_seeds) throw differs("ran other world seeds than");
+    records.insert(records.end(), m.records.begin(), m.records.end());
+    from += (from.empty() ? "" : ", ") + JsonQuote(m.id.method);
+  }
+  EvaluateResult result;
+  result.summary = Summarize(o.name, first.id.scenario, first.id.beta, records);
+  StagedDir dir((std::filesystem::path(o.out) / (SafeName(o.name) + "-" + first.id.scenario)).string());
+  WriteEpisodesCsv(dir.path() + "/episodes.csv", records);
+  WriteCurvesCsv(dir.path() + "/curves.csv", result.summary);
+  WriteSummaryJson(dir.path() + "/summary.json", result.summary,
+                   "  \"policy\": \"pooled\",\n  \"pooled_from\": [" + from + "]");
+  WriteTextFile(dir.path() + "/table.md", FormatTable({result.summary}));
+  dir.Commit();
+  result.dir = dir.final_path();
+  return result;
 }
 
 }  // namespace qs

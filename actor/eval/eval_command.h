@@ -46,4 +46,18 @@ struct CompareOptions {
 // Returns the markdown; with out set, writes compare.md, tests.csv and per-scenario plots there.
 std::string Compare(const CompareOptions& options, std::vector<std::string>* warnings);
 
+// qs-eval pool: the evaluations of several training seeds of one method, on the same worlds, as
+// one method: their episodes one after the other (episodes.csv), the summary of them all
+// (summary.json, with "pooled_from": the methods pooled) and the curves. A pooled folder reads
+// as any evaluation, so `compare` tests it and the tables show it.
+struct PoolOptions {
+  std::vector<std::string> dirs;  // evaluation folders (qs-eval --policy ... wrote them)
+  std::string name;               // the pooled method's name
+  std::string out = "runs/eval";  // the result goes to <out>/<name>-<scenario>/
+};
+// ConfigError unless there are one or more distinct folders of one scenario, beta and budget that
+// ran the same worlds (seeds, in order); IoError naming a folder that cannot be read. (One folder
+// pools to itself under the new name: a row of one seed so far.)
+EvaluateResult Pool(const PoolOptions& options);
+
 }  // namespace qs

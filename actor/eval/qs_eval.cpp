@@ -4,6 +4,7 @@
 //   qs-eval --policy greedy --scenario multi-room --episodes 200 [--seed-base S] [--out DIR] [--threads N]
 //   qs-eval --policy models/multi-room [--argmax]      a network samples its actions unless --argmax
 //   qs-eval compare DIR... [--out DIR]
+//   qs-eval pool DIR... --name NAME [--out DIR]     several training seeds' evaluations as one method
 #include <unistd.h>
 
 #include <cstdio>
@@ -27,12 +28,13 @@ namespace {
 int Main(int argc, char** argv) {
   CommandLine cli("qs-eval",
                   "Evaluates a policy over seeded episodes of the full budget (CSV, JSON, markdown, plots, video);\n"
-                  "`qs-eval compare DIR...` puts evaluations side by side with the significance tests.");
+                  "`qs-eval compare DIR...` puts evaluations side by side with the significance tests;\n"
+                  "`qs-eval pool DIR... --name NAME` pools training seeds' evaluations of the same worlds into one.");
   cli.AddFlag("--policy", "P", "random | greedy | a policy weights file (PolicyWeights) | a model folder (models/NAME: weights.pb + config.pbtxt)");
   cli.AddFlag("--scenario", "NAME", "single-room | multi-room | varying-doorway (default: the config's)");
   cli.AddFlag("--episodes", "N", "episodes (one world seed each)", "200");
   cli.AddFlag("--seed-base", "S", "first world seed (default: seeds.eval_base); the same for every method");
-  cli.AddFlag("--out", "DIR", "output folder (evaluate: results in DIR/<method>-<scenario>/; compare: optional)");
+  cli.AddFlag("--out", "DIR", "output folder (evaluate, pool: results in DIR/<method>-<scenario>/; compare: optional)");
   cli.AddFlag("--threads", "N", "threads (default: all cores)");
   cli.AddFlag("--name", "NAME", "method name in tables and the folder name (default: random, greedy, checkpoint file stem)");
   cli.AddFlag("--batch", "K", "network: envs per batched Act call", "8");
@@ -49,8 +51,17 @@ int Main(int argc, char** argv) {
   SetNiceness(cli.GetInt("--nice"));  // before any evaluation thread exists
   const auto& pos = cli.positional();
   std::vector<std::string> warnings;
-  if (!pos.empty()) {
-    if (pos[0] != "compare") throw ConfigError("unknown command '" + pos[0] + "' (the only command is compare; see --help)");
+  if (!pos.empty() && pos[0] == "pool") {
+    if (cli.Has("--policy")) throw ConfigError("pool takes result folders, not --policy");
+    PoolOptions p;
+    p.dirs.assign(pos.begin() + 1, pos.end());
+    if (cli.Has("--name")) p.name = cli.Get("--name");
+    if (cli.Has("--out")) p.out = cli.Get("--out");
+    const EvaluateResult r = Pool(p);
+    std::cout << FormatTable({r.summary});
+    std::printf("\n%d episodes of %zu evaluations pooled; wrote %s/\n", r.summary.episodes, p.dirs.size(), r.dir.c_str());
+  } else if (!pos.empty()) {
+    if (pos[0] != "compare") throw ConfigError("unknown command '" + pos[0] + "' (the commands are compare and pool; see --help)");
     if (cli.Has("--policy")) throw ConfigError("compare takes result folders, not --policy");
     CompareOptions c;
     c.dirs.assign(pos.begin() + 1, pos.end());

@@ -15,11 +15,19 @@
 # Stopping it (Ctrl-C, or SIGTERM: a campaign started with nohup or & ignores SIGINT) stops the
 # training gracefully and saves that state first.
 #
-#   deploy/workflows/campaign.sh --out DIR [--budget N] [--episodes N] [--actors N] [--keep-weights-mb M]
-#                      [--bin DIR] [--runs-dir DIR] PRESET.pbtxt...
+#   deploy/workflows/campaign.sh --out DIR [--budget N] [--seeds S,S,...] [--set KEY=VALUE]... [--episodes N]
+#                      [--actors N] [--keep-weights-mb M] [--bin DIR] [--runs-dir DIR] PRESET.pbtxt...
 #
+# --set overrides a config field of every preset's fresh start (qs-train --set; a run that goes on
+# keeps the config it has), as the 1 M ablation study is reproduced with Table 4.1's PPO.
 # DIR/<preset>/ gets config.pbtxt, metrics.jsonl (the whole learning curve), TRAINING.md and
-# eval/<preset>-<budget>-{argmax,sampled}-<scenario>/ (qs-eval's summary.json, episodes.csv.gz, ...);
+# eval/<preset>-<budget>-{argmax,sampled}-<scenario>/ (qs-eval's summary.json, episodes.csv.gz, ...).
+# With --seeds, each preset is trained once per seed (qs-train --seed S), each run in
+# DIR/<preset>/seed-S/ with those same files (its evaluations named <preset>-sS-<budget>-<mode>),
+# and DIR/<preset>/eval/<preset>-<budget>-<mode>-<scenario>/ is the evaluations of every seed in
+# DIR/<preset>/ at this budget pooled (qs-eval pool: every seed's episodes as one method), which
+# the comparison reads; a campaign with more seeds for one preset (the full policy's three)
+# adds them to its row;
 # DIR/compare-{argmax,sampled}/ get qs-eval compare of every preset against the first one
 # (compare.md: the tables and tests; the entropy and success curves of all in one figure each).
 # weights.pb stays in DIR/<preset>/ after the evaluation only if at most --keep-weights-mb
@@ -30,7 +38,7 @@ set -euo pipefail
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; exit "${1:-0}"; }
 
 out="" budget=1000000 episodes=200 actors=2 keep_mb=16 bin="build/release/bin" runs_dir="runs"
-presets=()
+presets=() seeds=() sets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) out="$2"; shift 2 ;;
@@ -40,6 +48,8 @@ while [ $# -gt 0 ]; do
     --keep-weights-mb) keep_mb="$2"; shift 2 ;;
     --bin) bin="$2"; shift 2 ;;
     --runs-dir) runs_dir="$2"; shift 2 ;;
+    --seeds) IFS=, read -r -a seeds <<< "$2"; shift 2 ;;
+    --set) sets+=(--set "$2"); shift 2 ;;
     --help|-h) usage ;;
     -*) echo "campaign: unknown flag $1" >&2; usage 2 >&2 ;;
     *) presets+=("$1"); shift ;;
@@ -58,6 +68,9 @@ fi
 [[ "$episodes" =~ ^[1-9][0-9]*$ ]] || { echo "campaign: --episodes must be a positive integer, not '$episodes'" >&2; exit 2; }
 [[ "$keep_mb" =~ ^[0-9]+$ ]] || { echo "campaign: --keep-weights-mb must be a whole number, not '$keep_mb'" >&2; exit 2; }
 [[ "$actors" =~ ^[1-9][0-9]*$ ]] || { echo "campaign: --actors must be a positive integer, not '$actors'" >&2; exit 2; }
+for s in "${seeds[@]}"; do
+  [[ "$s" =~ ^[1-9][0-9]*$ ]] || { echo "campaign: --seeds takes positive integers separated by commas, not '$s'" >&2; exit 2; }
+done
 for p in "${presets[@]}"; do
   [ -f "$p" ] || { echo "campaign: preset $p does not exist" >&2; exit 2; }
 done
@@ -122,35 +135,38 @@ save_state() {
   cp "$run_dir/checkpoints/weights.pb" "$dest/weights.pb.tmp" && mv "$dest/weights.pb.tmp" "$dest/weights.pb"
 }
 
-for preset in "${presets[@]}"; do
-  name=$(basename "$preset" .pbtxt)
-  dest="$out/$name"
-  run="campaign-$(basename "$out")-$name"
+# Trains one run of a preset to the budget and evaluates it in both modes, into dest:
+#   train_and_evaluate PRESET DEST RUN METHOD [SEED]
+# METHOD names the evaluations (eval/METHOD-<budget>-<mode>-<scenario>/); SEED, where given, is
+# qs-train --seed for a fresh start (a resumed or warm-started run keeps the seeds it has).
+train_and_evaluate() {
+  local preset=$1 dest=$2 run=$3 method=$4 seed=${5:-}
+  local scenario how prior rc steps mode summary flags bytes
   scenario=$(scenario_of "$preset")
-  [ -n "$scenario" ] || { echo "campaign: $preset names no scenario preset" >&2; exit 2; }
   mkdir -p "$dest/eval"
-  done_argmax="$dest/eval/$name-$blabel-argmax-$scenario/summary.json"
-  done_sampled="$dest/eval/$name-$blabel-sampled-$scenario/summary.json"
-  if [ -f "$done_argmax" ] && [ -f "$done_sampled" ]; then
-    echo "campaign: $name is done ($dest)"
-    continue
+  if [ -f "$dest/eval/$method-$blabel-argmax-$scenario/summary.json" ] &&
+     [ -f "$dest/eval/$method-$blabel-sampled-$scenario/summary.json" ]; then
+    echo "campaign: $method is done ($dest)"
+    return 0
   fi
 
   prior=$(last_steps "$dest/metrics.jsonl")
   if (( prior < budget )); then
     if ls "$runs_dir/$run/checkpoints/"ckpt-*.pb >/dev/null 2>&1; then
-      echo "campaign: $name: resuming $runs_dir/$run"
+      echo "campaign: $method: resuming $runs_dir/$run"
       how="resumed run folder $runs_dir/$run"
       args=(--run "$run" --resume)
     elif [ -f "$dest/weights.pb" ] && [ -f "$dest/config.pbtxt" ] && (( prior > 0 )); then
       run="$run-from-$prior"
-      echo "campaign: $name: warm start from $dest at $prior env steps (run $run)"
+      echo "campaign: $method: warm start from $dest at $prior env steps (run $run)"
       how="warm start from the saved state at $prior env steps"
       args=(--run "$run" --warm-start "$dest")
     else
-      echo "campaign: $name: training from scratch (run $run)"
+      echo "campaign: $method: training from scratch (run $run)"
       how="fresh"
-      args=(--config "$preset" --run "$run")
+      args=(--config "$preset" --run "$run" "${sets[@]}")
+      how="fresh${sets[*]:+, ${sets[*]}}"
+      [ -z "$seed" ] || { args+=(--seed "$seed"); how="$how, --seed $seed"; }
       : > "$dest/metrics.jsonl"
       prior=0
     fi
@@ -159,45 +175,67 @@ for preset in "${presets[@]}"; do
     run_child "$bin/qs-train" "${args[@]}" --runs-dir "$runs_dir" --actors "$actors" --env-steps "$budget" || rc=$?
     save_state "$runs_dir/$run" "$dest" "$prior"
     if (( stopping )); then
-      echo "campaign: stopped during $name; its state is in $dest (run the same command to go on)"
+      echo "campaign: stopped during $method; its state is in $dest (run the same command to go on)"
       exit 130
     fi
-    (( rc == 0 )) || { echo "campaign: qs-train failed for $name (exit $rc); logs in $runs_dir/$run/logs" >&2; exit 1; }
+    (( rc == 0 )) || { echo "campaign: qs-train failed for $method (exit $rc); logs in $runs_dir/$run/logs" >&2; exit 1; }
   fi
   steps=$(last_steps "$dest/metrics.jsonl")
-  (( steps >= budget )) || { echo "campaign: $name stopped at $steps of $budget env steps" >&2; exit 1; }
+  (( steps >= budget )) || { echo "campaign: $method stopped at $steps of $budget env steps" >&2; exit 1; }
 
   for mode in argmax sampled; do
-    summary="$dest/eval/$name-$blabel-$mode-$scenario/summary.json"
+    summary="$dest/eval/$method-$blabel-$mode-$scenario/summary.json"
     [ -f "$summary" ] && continue
     flags=()
     [ "$mode" = argmax ] && flags=(--argmax)
-    echo "campaign: $name: evaluating ($mode) on $episodes episodes of $scenario"
+    echo "campaign: $method: evaluating ($mode) on $episodes episodes of $scenario"
     rc=0
     run_child "$bin/qs-eval" --policy "$dest" --scenario "$scenario" --episodes "$episodes" \
-      --name "$name-$blabel-$mode" --out "$dest/eval" "${flags[@]}" || rc=$?
-    (( stopping )) && { echo "campaign: stopped while evaluating $name; run the same command to go on"; exit 130; }
-    (( rc == 0 )) || { echo "campaign: qs-eval failed for $name ($mode, exit $rc)" >&2; exit 1; }
+      --name "$method-$blabel-$mode" --out "$dest/eval" "${flags[@]}" || rc=$?
+    (( stopping )) && { echo "campaign: stopped while evaluating $method; run the same command to go on"; exit 130; }
+    (( rc == 0 )) || { echo "campaign: qs-eval failed for $method ($mode, exit $rc)" >&2; exit 1; }
     # The first episode's picture stays; its video (1-7 MB) would make every row of a study
     # weigh down the repository. The records are gzipped (a quarter of the size; qs-eval compare
     # reads episodes.csv.gz as it is).
-    rm -f "$dest/eval/$name-$blabel-$mode-$scenario/episode.mp4"
-    gzip -9 -f "$dest/eval/$name-$blabel-$mode-$scenario/episodes.csv"
+    rm -f "$dest/eval/$method-$blabel-$mode-$scenario/episode.mp4"
+    gzip -9 -f "$dest/eval/$method-$blabel-$mode-$scenario/episodes.csv"
   done
   bytes=$(stat -c %s "$dest/weights.pb")
   if (( bytes > keep_mb * 1048576 )); then
     rm -f "$dest/weights.pb"
-    echo "campaign: $name: weights ($((bytes / 1048576)) MB) not kept (over --keep-weights-mb $keep_mb)"
+    echo "campaign: $method: weights ($((bytes / 1048576)) MB) not kept (over --keep-weights-mb $keep_mb)"
   fi
   {
-    echo "# $name: $budget env steps, then $episodes evaluation episodes in each mode"
+    echo "# $method: $budget env steps, then $episodes evaluation episodes in each mode"
     echo
-    echo "Preset \`$preset\`, trained and evaluated by \`deploy/workflows/campaign.sh\`; \`config.pbtxt\` has every field."
+    echo "Preset \`$preset\`${seed:+ with \`--seed $seed\`}, trained and evaluated by \`deploy/workflows/campaign.sh\`; \`config.pbtxt\` has every field."
     echo
     echo "| started (UTC) | how | from env steps |"
     echo "|---|---|---|"
     cat "$dest/sessions.md"
   } > "$dest/TRAINING.md"
+}
+
+for preset in "${presets[@]}"; do
+  name=$(basename "$preset" .pbtxt)
+  scenario=$(scenario_of "$preset")
+  [ -n "$scenario" ] || { echo "campaign: $preset names no scenario preset" >&2; exit 2; }
+  if [ ${#seeds[@]} -eq 0 ]; then
+    train_and_evaluate "$preset" "$out/$name" "campaign-$(basename "$out")-$name" "$name"
+    continue
+  fi
+  # One run per training seed in DIR/<preset>/seed-S/, then their evaluations pooled into the
+  # preset's row (DIR/<preset>/eval/), which the comparison and the tables read as one method.
+  for s in "${seeds[@]}"; do
+    train_and_evaluate "$preset" "$out/$name/seed-$s" "campaign-$(basename "$out")-$name-s$s" "$name-s$s" "$s"
+  done
+  # The row is every seed evaluated at this budget, those of an earlier campaign into the same
+  # folder too (the full policy's third seed, say), in seed order.
+  for mode in argmax sampled; do
+    mapfile -t parts < <(ls -d "$out/$name/seed-"*/eval/"$name-s"*"-$blabel-$mode-$scenario" |
+                         sed 's/.*\/seed-\([0-9]*\)\/eval\/.*/\1 &/' | sort -n | cut -d' ' -f2-)
+    "$bin/qs-eval" pool "${parts[@]}" --name "$name-$blabel-$mode" --out "$out/$name/eval" > /dev/null
+  done
 done
 
 # Every preset against the first (the reference row), per mode.

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # deploy/workflows/campaign.sh with real processes on two tiny presets (loopback DDS): a campaign trains and
 # evaluates every preset into one results folder; run again, it skips what is done; stopped with
-# SIGTERM, it saves the interrupted preset's state, and with the run folders gone (a fresh machine
+# SIGTERM, it saves the interrupted preset's state; with --seeds, each preset is trained once per
+# seed (with --set overriding a field of each fresh start) and the seeds' evaluations are pooled
+# into its row; and with the run folders gone (a fresh machine
 # with only the results folder) it goes on from that state by warm start to the budget. A results
 # folder that holds files tracked by git (the committed study, models/ablations) is refused before
 # anything starts, and nothing in it changes.
@@ -54,6 +56,37 @@ campaign --out "$work/out" --budget 128 "$work/base.pbtxt" "$work/nopenalty.pbtx
   { cat "$work/again.log"; fail "the second run failed"; }
 [ "$(grep -c 'is done' "$work/again.log")" -eq 2 ] || { cat "$work/again.log"; fail "the second run redid work"; }
 
+# 2b. Two training seeds per preset: one run each in <preset>/seed-S/ (qs-train --seed S), and
+#     their evaluations pooled into the preset's row, which the comparison reads.
+campaign --out "$work/seeds" --budget 128 --seeds 1,2 --set ppo.normalize_reward=true "$work/base.pbtxt" "$work/nopenalty.pbtxt" > "$work/seeds.log" 2>&1 ||
+  { cat "$work/seeds.log"; fail "the campaign with --seeds did not finish"; }
+for name in base nopenalty; do
+  for s in 1 2; do
+    grep -q "init_seed: $s\b" "$work/seeds/$name/seed-$s/config.pbtxt" || fail "$name/seed-$s was not trained with --seed $s"
+    grep -q "normalize_reward: true" "$work/seeds/$name/seed-$s/config.pbtxt" || fail "$name/seed-$s was not trained with --set"
+    grep -q "fresh, --set ppo.normalize_reward=true, --seed $s" "$work/seeds/$name/seed-$s/TRAINING.md" ||
+      fail "$name/seed-$s/TRAINING.md does not say how it started"
+    [ -f "$work/seeds/$name/seed-$s/eval/$name-s$s-128-sampled-single-room/summary.json" ] || fail "no evaluation of $name seed $s"
+  done
+  for mode in argmax sampled; do
+    pooled="$work/seeds/$name/eval/$name-128-$mode-single-room/summary.json"
+    [ -f "$pooled" ] || { cat "$work/seeds.log"; fail "no pooled $pooled"; }
+    grep -q '"episodes": 6' "$pooled" && grep -q "\"pooled_from\": \[\"$name-s1-128-$mode\", \"$name-s2-128-$mode\"\]" "$pooled" ||
+      { cat "$pooled"; fail "$pooled is not the two seeds' 3 episodes each"; }
+  done
+done
+cmp -s "$work/seeds/base/seed-1/weights.pb" "$work/seeds/base/seed-2/weights.pb" && fail "the two seeds trained the same weights"
+grep -q "nopenalty-128-sampled" "$work/seeds/compare-sampled/compare.md" || fail "the comparison does not read the pooled rows"
+campaign --out "$work/seeds" --budget 128 --seeds 1,2 "$work/base.pbtxt" "$work/nopenalty.pbtxt" > "$work/seeds-again.log" 2>&1 ||
+  { cat "$work/seeds-again.log"; fail "the second run with --seeds failed"; }
+[ "$(grep -c 'is done' "$work/seeds-again.log")" -eq 4 ] || { cat "$work/seeds-again.log"; fail "the second run with --seeds redid work"; }
+# A third seed for one preset joins its row.
+campaign --out "$work/seeds" --budget 128 --seeds 3 "$work/base.pbtxt" > "$work/seed3.log" 2>&1 ||
+  { cat "$work/seed3.log"; fail "the campaign for a third seed failed"; }
+grep -q '"episodes": 9' "$work/seeds/base/eval/base-128-sampled-single-room/summary.json" &&
+  grep -q '"pooled_from": \["base-s1-128-sampled", "base-s2-128-sampled", "base-s3-128-sampled"\]' \
+    "$work/seeds/base/eval/base-128-sampled-single-room/summary.json" || fail "the third seed did not join the row"
+
 # 3. Stopped mid-training: the state lands in the results folder; from there (run folders gone)
 #    the campaign goes on by warm start and finishes at the budget.
 # Started directly, not through the function, so that $! is the campaign's own pid.
@@ -91,6 +124,9 @@ if campaign --out "$work/bad" "$work/missing.pbtxt" > "$work/bad.log" 2>&1; then
 grep -q "preset $work/missing.pbtxt does not exist" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear error"; }
 if campaign --out "$work/bad" --budget 12x "$work/base.pbtxt" > "$work/bad.log" 2>&1; then fail "a bad budget was accepted"; fi
 grep -q "budget must be a positive integer" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear budget error"; }
+if campaign --out "$work/bad" --seeds 1,x "$work/base.pbtxt" > "$work/bad.log" 2>&1; then fail "a bad seed was accepted"; fi
+grep -q "seeds takes positive integers separated by commas, not 'x'" "$work/bad.log" || { cat "$work/bad.log"; fail "unclear seeds error"; }
+[ ! -e "$work/bad" ] || fail "a refused campaign made its results folder"
 
 # 5. The committed study as the results folder: refused with one line naming it, nothing trained,
 #    nothing in the folder written or changed.

@@ -3,7 +3,9 @@ and checks its three qualitative findings, each with a one-sided test, from a ca
 
 The study folder is what deploy/workflows/campaign.sh wrote: <row>/eval/<row>-<budget>-<mode>-multi-room/
 (qs-eval's summary.json and episodes.csv) for each row, and compare-<mode>/tests.csv (every row
-against the full policy). Rows are named as the presets in deploy/configs/ablations/. The
+against the full policy). A study trained with --seeds has each training seed's run in
+<row>/seed-S/ and the seeds' evaluations pooled in <row>/eval/: the tables and tests are the
+pooled ones, and a table of each seed's row follows, to show the spread that comes from seeds. Rows are named as the presets in deploy/configs/ablations/. The
 findings' tests that are not against the full policy (depth against each other ablation; the full
 policy's invalid actions against each entropy-map ablation's) are run with `qs-eval compare`, the
 one implementation of the tests, into a temporary folder. Writes FILE (default
@@ -61,6 +63,16 @@ def eval_dir(study, row, mode):
     return hits[0] if hits else None
 
 
+def seed_dirs(study, row, mode):
+    """[(seed, eval folder)] of a row trained with --seeds, in seed order; [] for a single run."""
+    out = []
+    for d in glob.glob(os.path.join(study, row, "seed-*", "eval", f"{row}-s*-*-{mode}-multi-room")):
+        seed = os.path.basename(os.path.dirname(os.path.dirname(d)))[len("seed-"):]
+        if seed.isdigit():
+            out.append((int(seed), d))
+    return sorted(out)
+
+
 def p_text(p):
     if math.isnan(p):
         return "n/a"  # a test without data: no successes to compare steps of
@@ -109,6 +121,20 @@ def metrics_table(summaries, thesis, rows):
     return "\n".join(lines)
 
 
+def seeds_table(per_seed, rows):
+    """Each training seed's row (a study trained with --seeds): the spread the pooled rows hide."""
+    lines = ["| row | mode | seed | success t=256 / t=512 | steps to success | residual H_μ | invalid actions |",
+             "|---|---|---:|---|---:|---:|---:|"]
+    for mode in MODES:
+        for row in rows:
+            for seed, s in per_seed.get((row, mode), []):
+                lines.append(f"| {ROWS[row][1]} | {mode} | {seed} | {s['success_rate_mid']:.2f} / "
+                             f"{s['success_rate_end']:.2f} | {mean_std(s['steps_to_success'], 1)} | "
+                             f"{mean_std(s['residual_entropy'], 4, 'episode')} | "
+                             f"{mean_std(s['invalid_actions'], 1, 'episode')} |")
+    return "\n".join(lines)
+
+
 def tests_table(tests, thesis_tests, rows):
     lines = ["| row | mode | success p (binomial) | steps to success p (MWU) | residual H_μ p (MWU) | "
              "invalid actions p (MWU) | thesis: success, steps, residual, invalid |",
@@ -123,8 +149,20 @@ def tests_table(tests, thesis_tests, rows):
     return "\n".join(lines)
 
 
-def findings(summaries, tests, dirs, compare, mode):
-    """The thesis's three qualitative findings at this budget, each as (finding, holds, evidence)."""
+def seed_range(per_seed, row, mode, figure, digits):
+    """", seeds a–b": the range over a row's training seeds of one figure (a rate, or a statistic's
+    mean); "" for a row of one run."""
+    values = []
+    for _, s in per_seed.get((row, mode), []):
+        v = s[figure]["mean"] if isinstance(s[figure], dict) else s[figure]
+        if v is not None and not (isinstance(v, float) and math.isnan(v)):
+            values.append(v)
+    return f", seeds {min(values):.{digits}f}–{max(values):.{digits}f}" if values else ""
+
+
+def findings(summaries, tests, dirs, compare, mode, per_seed):
+    """The thesis's three qualitative findings at this budget, each as (finding, holds, evidence);
+    where the rows have training seeds, the evidence shows each figure's range over the seeds."""
     have = [r for r in ROWS if r != "full" and (r, mode) in summaries]
     out = []
     # 1. The depth ablation is the worst on success and residual entropy: depth is tested against
@@ -139,6 +177,10 @@ def findings(summaries, tests, dirs, compare, mode):
             holds = holds and ok
             parts.append(f"against {other}: success p = {p_text(p['success_p'])}, "
                          f"residual p = {p_text(p['residual_entropy_p'])}")
+        if per_seed:
+            parts.append(f"success at t=512{seed_range(per_seed, 'no-depth', mode, 'success_rate_end', 2)} for no-depth, "
+                         + ", ".join(f"{r}{seed_range(per_seed, r, mode, 'success_rate_end', 2)}"
+                                     for r in have if r != "no-depth"))
         out.append(("the depth ablation is the worst on success and on residual entropy", holds, "; ".join(parts)))
     # 2. Every ablation needs more steps to success than the full policy (MWU, p < 0.05).
     parts, holds = [], True
@@ -147,7 +189,10 @@ def findings(summaries, tests, dirs, compare, mode):
         holds = holds and p < ALPHA  # False for nan: without successes there is no evidence
         n = summaries[(row, mode)]["steps_to_success"]
         steps = (f"{n['mean']:.1f} steps, {n['n']} success{'es' if n['n'] != 1 else ''}" if n["n"] else "no successes")
-        parts.append(f"{row}: p = {p_text(p)} ({steps})")
+        parts.append(f"{row}: p = {p_text(p)} ({steps}{seed_range(per_seed, row, mode, 'steps_to_success', 1)})")
+    if per_seed and have:
+        full_steps = summaries[("full", mode)]["steps_to_success"]["mean"]
+        parts.append(f"full policy: {full_steps:.1f} steps{seed_range(per_seed, 'full', mode, 'steps_to_success', 1)}")
     out.append(("every ablation needs more steps to success than the full policy", holds, "; ".join(parts)))
     # 3. The entropy-map ablations take fewer invalid actions than the full policy: H1 is that the
     #    full policy takes more, so the full policy is the "worse" one in the test.
@@ -155,8 +200,10 @@ def findings(summaries, tests, dirs, compare, mode):
     for row in [r for r in ENTROPY_MAP_ROWS if r in have]:
         p = compare.worse(dirs[(row, mode)], dirs[("full", mode)])["invalid_actions_p"]
         holds = holds and p < ALPHA
-        parts.append(f"{row}: {summaries[(row, mode)]['invalid_actions']['mean']:.1f} against "
-                     f"{summaries[('full', mode)]['invalid_actions']['mean']:.1f}, p = {p_text(p)}")
+        parts.append(f"{row}: {summaries[(row, mode)]['invalid_actions']['mean']:.1f}"
+                     f"{seed_range(per_seed, row, mode, 'invalid_actions', 1)} against "
+                     f"{summaries[('full', mode)]['invalid_actions']['mean']:.1f}"
+                     f"{seed_range(per_seed, 'full', mode, 'invalid_actions', 1)}, p = {p_text(p)}")
     if parts:
         out.append(("the entropy-map ablations take fewer invalid actions than the full policy", holds,
                     "; ".join(parts)))
@@ -168,13 +215,17 @@ def run(a):
     thesis = {r["method"]: r for r in records.read_thesis(records.THESIS_RESULTS) if r["table"] in ("5.2", "5.4")}
     thesis_tests = {r["method"]: r for r in records.read_thesis(records.THESIS_TESTS)}
 
-    summaries, dirs, tests = {}, {}, {}
+    summaries, dirs, tests, per_seed = {}, {}, {}, {}
     for mode in MODES:
         for row in ROWS:
             d = eval_dir(a.study, row, mode)
             if d:
                 dirs[(row, mode)] = d
                 summaries[(row, mode)] = records.read_summary(os.path.join(d, "summary.json"))
+            seeds = [(seed, records.read_summary(os.path.join(sd, "summary.json")))
+                     for seed, sd in seed_dirs(a.study, row, mode)]
+            if seeds:
+                per_seed[(row, mode)] = seeds
         path = os.path.join(a.study, f"compare-{mode}", "tests.csv")
         if os.path.exists(path):
             for method, p in read_tests(path):
@@ -216,6 +267,19 @@ def run(a):
         "",
         tests_table(tests, thesis_tests, REWARD),
         "",
+    ]
+    if per_seed:
+        n = sorted({len(v) for v in per_seed.values()})
+        text += [
+            "## Each training seed's row",
+            "",
+            f"Rows trained with {' or '.join(map(str, n))} seeds: the tables above pool the seeds' evaluations "
+            "(every seed played the same evaluation worlds); these are the seeds one by one.",
+            "",
+            seeds_table(per_seed, list(ROWS)),
+            "",
+        ]
+    text += [
         "## The thesis's findings at this budget",
         "",
         "| mode | finding | holds | evidence (one-sided tests) |",
@@ -226,7 +290,7 @@ def run(a):
         for mode in MODES:
             if ("full", mode) not in summaries:
                 continue
-            for finding, holds, evidence in findings(summaries, tests, dirs, compare, mode):
+            for finding, holds, evidence in findings(summaries, tests, dirs, compare, mode, per_seed):
                 text.append(f"| {mode} | {finding} | {'yes' if holds else '**no**'} | {evidence} |")
     missing = [r for r in ROWS if (r, "sampled") not in summaries]
     if missing:

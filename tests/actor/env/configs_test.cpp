@@ -47,10 +47,15 @@ TEST(RunPresetsTest, EachAblationChangesOnlyWhatItsNameSays) {
       {"no-time-penalty", {"env.reward.time_penalty=0"}},
       {"no-collision-penalty", {"env.reward.collision_penalty=0"}},
   };
-  RunConfig full;
+  RunConfig full, multi_room;
   LoadConfigFile("deploy/configs/ablations/full.pbtxt", &full);
-  EXPECT_EQ(full.ppo().total_steps(), 1000000);  // the matched budget B
+  EXPECT_EQ(full.ppo().total_steps(), 1474560);  // the matched budget B*
   EXPECT_TRUE(ObservationInputs::From(full.network()).full());
+  // The full row is the multi-room preset (its network and recipe) at that budget, without rollouts.
+  LoadConfigFile("deploy/configs/multi-room.pbtxt", &multi_room);
+  ApplyOverrides({"ppo.total_steps=1474560", "storage.record_rollouts=false"}, &multi_room);
+  multi_room.set_run_id(full.run_id());
+  EXPECT_EQ(ToTextConfig(full), ToTextConfig(multi_room));
   for (const auto& [name, changes] : rows) {
     RunConfig cfg, expected = full;
     LoadConfigFile(std::string("deploy/configs/ablations/") + name + ".pbtxt", &cfg);

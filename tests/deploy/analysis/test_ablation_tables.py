@@ -96,3 +96,38 @@ def test_no_qs_eval(qs_analysis, study, tmp_path):
     done = qs_analysis("ablation-tables", "--study", study, "--bin", tmp_path / "nowhere")
     assert done.returncode == 1
     assert done.stderr == f"ablation-tables: {tmp_path}/nowhere/qs-eval does not exist (--bin: where qs-eval is)\n"
+
+
+def test_a_study_with_training_seeds_shows_each_seed_and_the_spread(qs_analysis, study):
+    # Two seeds of the full and the depth rows (campaign.sh --seeds): their runs in <row>/seed-S/,
+    # the pooled evaluation in <row>/eval/ as before.
+    seeds = {"full": [(0.45, 0.88, 240.0, 3.0), (0.55, 0.92, 262.0, 5.0)],
+             "no-depth": [(0.0, 0.0, None, 8.0), (0.0, 0.02, 300.0, 10.0)]}
+    for row, runs in seeds.items():
+        for seed, (mid, end, steps, invalid) in enumerate(runs, 1):
+            d = study / row / f"seed-{seed}" / "eval" / f"{row}-s{seed}-1M-sampled-multi-room"
+            d.mkdir(parents=True)
+            (d / "summary.json").write_text(json.dumps({
+                "method": f"{row}-s{seed}-1M-sampled", "scenario": "multi-room", "success_rate_mid": mid,
+                "success_rate_end": end,
+                "steps_to_success": stat_(steps, 10.0, 90) if steps else {"mean": None, "std": None, "n": 0},
+                "residual_entropy": stat_(0.05, 0.01, 200), "invalid_actions": stat_(invalid, 1.0, 200)}))
+    done = tables(qs_analysis, study)
+    assert done.returncode == 0, done.stderr
+    text = (study / "README.md").read_text().splitlines()
+    assert "## Each training seed's row" in text
+    assert "| full policy | sampled | 1 | 0.45 / 0.88 | 240.0 ± 10.0 | 0.0500 ± 0.0100 | 3.0 ± 1.0 |" in text
+    assert "| full policy | sampled | 2 | 0.55 / 0.92 | 262.0 ± 10.0 | 0.0500 ± 0.0100 | 5.0 ± 1.0 |" in text
+    assert "| depth image removed | sampled | 1 | 0.00 / 0.00 | — | 0.0500 ± 0.0100 | 8.0 ± 1.0 |" in text
+    # The pooled tables stay as they were; the findings' evidence gains the seeds' ranges.
+    assert ("| full policy | sampled | 0.50 / 0.90 | 250.0 ± 40.0 | 0.0500 ± 0.0100 | 4.0 ± 1.0 | "
+            "0.61 / 0.97 | 246.9 ± 48.8 | 0.0192 ± 0.0635 | 0.9 ± 9.4 |") in text
+    assert ("| sampled | every ablation needs more steps to success than the full policy | **no** | "
+            "no-local-map: p = 0.01 (260.0 steps, 160 successes); "
+            "no-depth: p = n/a (300.0 steps, 1 success, seeds 300.0–300.0); "
+            "full policy: 250.0 steps, seeds 240.0–262.0 |") in text
+    assert ("| sampled | the depth ablation is the worst on success and on residual entropy | yes | "
+            "against no-local-map: success p = 0.001, residual p = 0.002; "
+            "success at t=512, seeds 0.00–0.02 for no-depth, no-local-map |") in text
+    assert ("| sampled | the entropy-map ablations take fewer invalid actions than the full policy | **no** | "
+            "no-local-map: 2.0 against 4.0, seeds 3.0–5.0, p = **0.2** |") in text
