@@ -163,12 +163,8 @@ CheckpointProblem CheckCheckpoint(const Checkpoint& ckpt, const nn::ParamLayout*
   if (!ckpt.has_updater_rng()) return fail(P::kRandomState, "no updater_rng");
   if (!RngUsable(ckpt.updater_rng(), "updater_rng", detail)) return P::kRandomState;
   if (ckpt.has_learner_rng() && !RngUsable(ckpt.learner_rng(), "learner_rng", detail)) return P::kRandomState;
-  if (ckpt.has_return_stats()) {
-    const ReturnStats& r = ckpt.return_stats();
-    if (!std::isfinite(r.count()) || !std::isfinite(r.mean()) || !std::isfinite(r.m2()))
-      return fail(P::kReturnStats, "return_stats not finite");
-    if (r.count() < 0 || r.m2() < 0) return fail(P::kReturnStats, "return_stats count or m2 below 0");
-  }
+  if (ckpt.has_return_stats())
+    if (const std::string why = ReturnScale::Problem(ckpt.return_stats()); !why.empty()) return fail(P::kReturnStats, why);
   if (!ckpt.has_run()) return fail(P::kRunConfig, "no run config");
   detail->clear();
   return P::kNone;

@@ -1,7 +1,7 @@
 # Protobuf messages shared by every process (and by the rollout store on disk).
 # protoc runs with the repository root as import path, so generated code includes
 # "proto/<name>.pb.h" and lands in <build>/proto/.
-set(QS_PROTOS config env_config network_config ppo_config storage_config transport_config weights rollout metrics episode status tensorboard checkpoint rollout_record)
+set(QS_PROTOS config env_config network_config ppo_config storage_config transport_config weights return_stats rollout metrics episode status tensorboard checkpoint rollout_record)
 set(qs_proto_sources)
 set(qs_proto_headers)
 foreach(name IN LISTS QS_PROTOS)

@@ -45,6 +45,12 @@ ReturnStats ReturnScale::ToProto() const {
   return s;
 }
 
+std::string ReturnScale::Problem(const ReturnStats& s) {
+  if (!std::isfinite(s.count()) || !std::isfinite(s.mean()) || !std::isfinite(s.m2())) return "return_stats not finite";
+  if (s.count() < 0 || s.m2() < 0) return "return_stats count or m2 below 0";
+  return "";
+}
+
 void ReturnScale::FromProto(const ReturnStats& s) {
   count_ = s.count();
   mean_ = s.mean();

@@ -14,11 +14,13 @@
 // divided by the scale in use to bootstrap in raw units.
 //
 // Statistics merge batch by batch (Chan et al.'s parallel variance), population variance as SB3's
-// RunningMeanStd. Not thread-safe; saved in checkpoints (proto/checkpoint.proto ReturnStats).
+// RunningMeanStd. Not thread-safe; saved in checkpoints and in every metrics line (proto/return_stats.proto).
 #pragma once
 
+#include <string>
+
 #include "common/rollout/rollout_batch.h"
-#include "proto/checkpoint.pb.h"
+#include "proto/return_stats.pb.h"
 
 namespace qs {
 
@@ -35,8 +37,11 @@ class ReturnScale {
   double variance() const { return count_ > 0 ? m2_ / count_ : 0.0; }
 
   ReturnStats ToProto() const;
-  // stats must be usable (CheckCheckpoint checks a checkpoint's: finite, count and m2 >= 0).
+  // stats must be usable (Problem(stats) empty: a checkpoint's and a warm start's are checked).
   void FromProto(const ReturnStats& stats);
+  // What makes stats unusable ("return_stats not finite", "return_stats count or m2 below 0"),
+  // or empty.
+  static std::string Problem(const ReturnStats& stats);
 
  private:
   double count_ = 0, mean_ = 0, m2_ = 0;

@@ -62,6 +62,7 @@ void FillUpdateStats(const UpdateStats& s, TrainingMetrics* m) {
   m->set_learning_rate(static_cast<float>(s.learning_rate));
   m->set_grad_norm(static_cast<float>(s.grad_norm));
   m->set_reward_scale(static_cast<float>(s.reward_scale));
+  if (s.return_stats) *m->mutable_return_stats() = *s.return_stats;
   m->set_samples_per_s(static_cast<float>(s.samples_per_s));
 }
 

@@ -27,8 +27,10 @@ class RunCheckpoints {
   // A warm start from a shipped model folder (models/NAME: weights.pb and metrics.jsonl), for a
   // run whose own folder is gone (a fresh machine with only the repository): the weights, their
   // policy version, and the env steps and update count of metrics.jsonl's last line, so that the
-  // learning-rate schedule and the budget go on where they were. The Adam moments and the
-  // shuffling stream start afresh (their cost is measured in docs/results.md). Returns the
+  // learning-rate schedule and the budget go on where they were, and with ppo.normalize_reward
+  // the return statistics of that line (a line without them, written before they were logged,
+  // starts them afresh, with a warning). The Adam moments and the shuffling stream start afresh
+  // (their cost is measured in docs/results.md). Returns the
   // update count. IoError naming the file if one is missing or unreadable; LayoutError if the
   // weights do not fit the network.
   static int64_t WarmStart(const std::string& model_dir, PpoUpdater* updater);

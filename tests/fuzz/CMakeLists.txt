@@ -19,7 +19,7 @@ add_compile_options(${san} -fsanitize=fuzzer-no-link)
 add_link_options(-fsanitize=address,undefined)
 
 # The schemas, generated as the main build does (imports are relative to the repository root).
-set(protos config env_config network_config ppo_config storage_config transport_config weights rollout metrics episode status rollout_record)
+set(protos config env_config network_config ppo_config storage_config transport_config weights return_stats rollout metrics episode status rollout_record)
 set(pb_sources)
 foreach(name IN LISTS protos)
   set(out ${CMAKE_BINARY_DIR}/proto/${name}.pb)

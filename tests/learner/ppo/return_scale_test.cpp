@@ -121,6 +121,10 @@ TEST(ReturnScaleTest, TheUpdaterScalesWithTheStatisticsIncludingThisBatchAndRoll
   EXPECT_EQ(up.return_scale().count(), 8);
   EXPECT_FLOAT_EQ(static_cast<float>(s.reward_scale), expected.scale());
   EXPECT_NE(s.reward_scale, 1.0);
+  // The statistics behind the scale come with the update's figures (each metrics line logs them).
+  ASSERT_TRUE(s.return_stats.has_value());
+  EXPECT_EQ(s.return_stats->count(), 8);
+  EXPECT_EQ(s.return_stats->m2(), up.return_scale().ToProto().m2());
   // A batch with a NaN reward is refused before it touches the statistics.
   const ReturnStats kept = up.return_scale().ToProto();
   b.rewards[2] = std::numeric_limits<float>::quiet_NaN();
@@ -131,7 +135,9 @@ TEST(ReturnScaleTest, TheUpdaterScalesWithTheStatisticsIncludingThisBatchAndRoll
   nn::PolicyNet net2(TinyNet());
   cfg.set_normalize_reward(false);
   PpoUpdater plain(cfg, &net2);
-  EXPECT_EQ(plain.Update(HandBatch()).reward_scale, 1.0);
+  const UpdateStats ps = plain.Update(HandBatch());
+  EXPECT_EQ(ps.reward_scale, 1.0);
+  EXPECT_FALSE(ps.return_stats.has_value());
   EXPECT_EQ(plain.return_scale().count(), 0);
 }
 

@@ -17,6 +17,7 @@
 #include "common/error.h"
 #include "learner/service/run_folder.h"
 #include "common/io/temp_dir.h"
+#include "proto/config.pb.h"
 
 namespace qs {
 namespace {
@@ -133,8 +134,9 @@ TEST(MetricsLogTest, EveryLineCarriesEveryFieldByItsProtoName) {
   const google::protobuf::Descriptor* d = TrainingMetrics::descriptor();
   for (int i = 0; i < d->field_count(); ++i) {
     const auto* field = d->field(i);
-    if (field->name() == "validation") {
-      EXPECT_EQ(doc.fields().count("validation"), 0u) << "no validation result, no key";
+    if (field->name() == "validation" || field->name() == "return_stats") {
+      // No validation result, or no return scaling: no key.
+      EXPECT_EQ(doc.fields().count(field->name()), 0u) << field->name();
       continue;
     }
     ASSERT_EQ(doc.fields().count(field->name()), 1u) << field->name();
@@ -185,6 +187,13 @@ TEST(MetricsLogTest, FillUpdateStatsCopiesTheUpdatesFigures) {
   EXPECT_FLOAT_EQ(m.learning_rate(), 2.5e-4f);
   EXPECT_FLOAT_EQ(m.samples_per_s(), 900.0f);
   EXPECT_FLOAT_EQ(m.reward_scale(), 0.125f);
+  EXPECT_FALSE(m.has_return_stats());  // without ppo.normalize_reward
+  s.return_stats.emplace();
+  s.return_stats->set_count(57344);
+  s.return_stats->set_m2(3.25);
+  FillUpdateStats(s, &m);
+  EXPECT_EQ(m.return_stats().count(), 57344);
+  EXPECT_EQ(m.return_stats().m2(), 3.25);
 }
 
 }  // namespace

@@ -118,6 +118,48 @@ TEST(RunCheckpointsTest, WarmStartTakesTheWeightsAndTheProgressButFreshAdam) {
   EXPECT_TRUE(std::all_of(updater.optimizer().m().begin(), updater.optimizer().m().end(), [](float x) { return x == 0; }));
 }
 
+// With ppo.normalize_reward, the return scale goes on from the last metrics line's statistics;
+// unusable ones are refused naming the file, and a line without them (an older folder) starts
+// the scale afresh.
+TEST(RunCheckpointsTest, WarmStartGoesOnWithTheReturnScaleOfTheLastLine) {
+  io::TempDir tmp;
+  RunConfig run = TinyRun();
+  run.mutable_ppo()->set_normalize_reward(true);
+  nn::PolicyNet trained(nn::FromProto(run.network()));
+  const std::string model = tmp / "model";
+  std::filesystem::create_directories(model);
+  nn::SaveWeightsFile(model + "/weights.pb", nn::ToWeightsProto(trained, 5));
+  auto last_line = [&](const std::string& stats) {
+    std::ofstream(model + "/metrics.jsonl")
+        << "{\"update\": \"4\", \"env_steps\": \"32768\", \"return_stats\": {\"count\": 1, \"mean\": 0, \"m2\": 0}}\n"
+        << "{\"update\": \"5\", \"env_steps\": \"40960\"" << stats << "}\n";
+  };
+  nn::PolicyNet net(nn::FromProto(run.network()));
+  PpoUpdater updater(run.ppo(), &net);
+  last_line(", \"return_stats\": {\"count\": 40960, \"mean\": 3.5, \"m2\": 163840}");
+  EXPECT_EQ(RunCheckpoints::WarmStart(model, &updater), 5);
+  EXPECT_EQ(updater.return_scale().count(), 40960);
+  EXPECT_EQ(updater.return_scale().mean(), 3.5);
+  EXPECT_FLOAT_EQ(updater.return_scale().scale(), 0.5f);  // variance 163840 / 40960 = 4
+
+  last_line(", \"return_stats\": {\"count\": 40960, \"mean\": 3.5, \"m2\": -1}");
+  PpoUpdater bad(run.ppo(), &net);
+  try {
+    RunCheckpoints::WarmStart(model, &bad);
+    FAIL() << "negative m2 was taken";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("metrics.jsonl: return_stats count or m2 below 0"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(bad.return_scale().count(), 0);
+  EXPECT_EQ(bad.version(), 0u);  // nothing was restored
+
+  last_line("");
+  PpoUpdater older(run.ppo(), &net);
+  EXPECT_EQ(RunCheckpoints::WarmStart(model, &older), 5);
+  EXPECT_EQ(older.return_scale().count(), 0);
+  EXPECT_EQ(older.env_steps(), 40960);
+}
+
 TEST(RunCheckpointsTest, WarmStartErrorsNameTheMissingFile) {
   io::TempDir tmp;
   const RunConfig run = TinyRun();
