@@ -20,6 +20,7 @@ void ValidateNetwork(const NetworkConfig& c) {
           "excludes network.critic_lstm (a critic with its own LSTM has nothing to detach from)");
   RequireRange("network.n_actions", c.n_actions(), 2, 1024);
   ParsePrecision("network.precision", c.precision());
+  Require(c.init() == "orthogonal" || c.init() == "pytorch", "network.init", c.init(), "orthogonal or pytorch");
   Require(c.use_depth() || c.use_local_map() || c.use_global_map() || c.use_action_vector(), "network.use_depth",
           "false", "at least one of use_depth, use_local_map, use_global_map, use_action_vector must be on");
   // Each width is bounded alone, but their products are not: a run config arriving over DDS
@@ -63,6 +64,7 @@ PolicyNetConfig FromProto(const NetworkConfig& c) {
   p.critic_detached = c.critic_detached();
   p.n_actions = c.n_actions();
   p.init_seed = c.init_seed();
+  p.init = c.init() == "pytorch" ? PolicyNetConfig::Init::kPytorch : PolicyNetConfig::Init::kOrthogonal;
   p.inputs = ObservationInputs::From(c);
   p.precision = ParsePrecision("network.precision", c.precision());
   const auto& parts = c.bf16_parts();

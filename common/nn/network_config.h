@@ -24,6 +24,7 @@ struct PolicyNetConfig {
   bool critic_detached = false;   // the critic reads the LSTM's output; no value gradient into it
   int64_t n_actions = 6;          // A
   uint64_t init_seed = 1;
+  enum class Init { kOrthogonal, kPytorch } init = Init::kOrthogonal;  // network.init
   ObservationInputs inputs;       // which observation parts have a branch (all, but in ablations)
   Precision precision = Precision::kFp32;  // of the matrix products (common/nn/precision.h)
   Bf16Parts bf16_parts;                    // with bf16: the parts whose products are bf16

@@ -187,9 +187,28 @@ template <typename T>
 void PolicyNetT<T>::Initialize(uint64_t seed) {
   params_changed_ = true;
   const auto& tensors = layout_.tensors();
+  auto is_lstm = [](const std::string& name) { return name.rfind("lstm.", 0) == 0 || name.rfind("critic_lstm.", 0) == 0; };
   for (size_t i = 0; i < tensors.size(); ++i) {
     const ParamTensor& t = tensors[i];
     T* p = params_.data() + t.offset;
+    if (cfg_.init == PolicyNetConfig::Init::kPytorch) {
+      // torch.nn's reset_parameters(): Linear and Conv2d draw weights from kaiming_uniform(a=√5),
+      // which is U(±1/√fan_in), and biases from U(±1/√fan_in) of their weight; LSTM draws every
+      // parameter from U(±1/√hidden). A bias's fan-in is that of the weight of the same layer.
+      double bound;
+      if (is_lstm(t.name)) {
+        bound = 1.0 / std::sqrt(static_cast<double>(t.shape[0] / 4));  // [4H, ...]: H
+      } else if (t.shape.size() == 1) {
+        const std::string weight = t.name.substr(0, t.name.size() - std::string("bias").size()) + "weight";
+        const ParamTensor& w = layout_.Find(weight);
+        bound = 1.0 / std::sqrt(static_cast<double>(w.size() / w.shape[0]));
+      } else {
+        bound = 1.0 / std::sqrt(static_cast<double>(t.size() / t.shape[0]));
+      }
+      Rng rng(DeriveSeed(seed, i));
+      for (int64_t k = 0; k < t.size(); ++k) p[k] = static_cast<T>(rng.Uniform(-bound, bound));
+      continue;
+    }
     if (t.shape.size() == 1) {  // every bias
       std::fill(p, p + t.size(), T(0));
       continue;
@@ -197,7 +216,7 @@ void PolicyNetT<T>::Initialize(uint64_t seed) {
     double gain = std::sqrt(2.0);
     if (t.name == "actor.out.weight") gain = 0.01;
     else if (t.name == "critic.out.weight") gain = 1.0;
-    else if (t.name.rfind("lstm.", 0) == 0 || t.name.rfind("critic_lstm.", 0) == 0) gain = 1.0;
+    else if (is_lstm(t.name)) gain = 1.0;
     Rng rng(DeriveSeed(seed, i));
     OrthogonalInit(p, t.shape[0], t.size() / t.shape[0], gain, rng);
   }

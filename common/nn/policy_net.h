@@ -89,8 +89,9 @@ class PolicyNetT {
   const T* grads() const { return grads_.data(); }
   void ZeroGrad();
 
-  // Orthogonal initialisation (docs/network.md): gain √2 for convolutions and hidden FC layers,
-  // 1 for the LSTM weights and the value output, 0.01 for the policy output; zero biases.
+  // Initialisation by network.init (docs/network.md): orthogonal (gain √2 for convolutions and
+  // hidden FC layers, 1 for the LSTM weights and the value output, 0.01 for the policy output;
+  // zero biases), or PyTorch's defaults (uniform, bounded by 1/√fan_in; 1/√H in the LSTMs).
   // Each tensor draws from its own stream DeriveSeed(seed, tensor index).
   void Initialize(uint64_t seed);
 

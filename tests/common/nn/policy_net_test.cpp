@@ -288,6 +288,46 @@ TEST(PolicyNetTest, InitialisationIsOrthogonalDeterministicWithZeroBiases) {
   EXPECT_FALSE(std::equal(a.params() + d.offset, a.params() + d.offset + d.size(), a.params() + l.offset));
 }
 
+// network.init "pytorch": torch.nn's reset_parameters() on the thesis network with the SB3 heads
+// and the critic LSTM. Each tensor is uniform within its bound (1/√fan_in; 1/√H for the LSTMs;
+// a bias that of its weight), fills it (max near the bound, standard deviation bound/√3), and the
+// biases are not zero.
+TEST(PolicyNetTest, PytorchInitialisationIsUniformWithinEachLayersBound) {
+  PolicyNetConfig cfg;
+  cfg.head_hidden_first = 256;
+  cfg.critic_lstm = true;
+  cfg.init = PolicyNetConfig::Init::kPytorch;
+  PolicyNet a(cfg);
+  auto check = [&](const std::string& name, double bound) {
+    const ParamTensor& t = a.layout().Find(name);
+    double max_abs = 0, sum2 = 0;
+    for (int64_t i = 0; i < t.size(); ++i) {
+      const double v = a.params()[t.offset + i];
+      max_abs = std::max(max_abs, std::abs(v));
+      sum2 += v * v;
+    }
+    EXPECT_LE(max_abs, bound) << name;
+    EXPECT_GT(max_abs, t.size() >= 50 ? 0.9 * bound : 0.0) << name;  // a 1-element bias: only not zero
+    if (t.size() >= 1000) EXPECT_NEAR(std::sqrt(sum2 / t.size()), bound / std::sqrt(3.0), 0.05 * bound) << name;
+  };
+  check("depth.conv1.weight", 1 / std::sqrt(8.0 * 8 * 1));   // [32, 8, 8, 1]: fan-in 64
+  check("depth.conv1.bias", 1 / std::sqrt(8.0 * 8 * 1));
+  check("global.conv3.weight", 1 / std::sqrt(3.0 * 3 * 64));
+  check("local.fc.weight", 1 / std::sqrt(static_cast<double>(a.layout().Find("local.fc.weight").shape[1])));
+  check("action.fc.bias", 1 / std::sqrt(9.0));
+  for (const char* lstm : {"lstm.weight_ih", "lstm.weight_hh", "lstm.bias_ih", "critic_lstm.bias_hh"})
+    check(lstm, 1 / std::sqrt(256.0));
+  check("actor.fc0.weight", 1 / std::sqrt(256.0));
+  check("actor.out.weight", 1 / std::sqrt(64.0));
+  check("critic.out.bias", 1 / std::sqrt(64.0));
+  // Orthogonal (the default) and PyTorch's differ; both follow the seed.
+  PolicyNetConfig orth = cfg;
+  orth.init = PolicyNetConfig::Init::kOrthogonal;
+  PolicyNet o(orth), again(cfg);
+  EXPECT_FALSE(std::equal(a.params(), a.params() + a.num_params(), o.params()));
+  EXPECT_TRUE(std::equal(a.params(), a.params() + a.num_params(), again.params()));
+}
+
 TEST(PolicyNetTest, InitialisationIsDeterministicFromTheSeed) {
   PolicyNet a(TinyConfig()), b(TinyConfig());
   EXPECT_TRUE(std::equal(a.params(), a.params() + a.num_params(), b.params()));

@@ -78,5 +78,22 @@ TEST(PpoConfigTest, Bf16PartsDefaultOnAndEachOverrideReachesItsPart) {
   EXPECT_THROW(ApplyOverride("network.bf16_parts.lstm=false", &bad), ConfigError);
 }
 
+// network.init: orthogonal by default (the thesis's SB3 reading), pytorch on request, anything
+// else a ConfigError naming the field and the choices.
+TEST(PpoConfigTest, InitIsOrthogonalUnlessSetAndNamesTheChoices) {
+  EXPECT_EQ(nn::FromProto(RunConfig().network()).init, nn::PolicyNetConfig::Init::kOrthogonal);
+  RunConfig run;
+  ApplyOverride("network.init=pytorch", &run);
+  EXPECT_EQ(nn::FromProto(run.network()).init, nn::PolicyNetConfig::Init::kPytorch);
+  ApplyOverride("network.init=xavier", &run);
+  try {
+    nn::ValidateNetwork(run.network());
+    FAIL() << "network.init=xavier was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("network.init"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("orthogonal or pytorch"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace qs
