@@ -95,7 +95,8 @@ EvaluateResult Evaluate(const EvaluateOptions& o) {
     if (o.trace) all->Add(std::make_unique<EpisodeTrace>(&trace[i]));
     if (i < media) {
       MediaOptions m;
-      const std::string suffix = media > 1 ? "_" + std::to_string(run.seeds[i]) : "";
+      // Appended, not "_" + string: GCC 12 warns (-Wrestrict, a false positive) on that insert.
+      const std::string suffix = media > 1 ? std::string("_").append(std::to_string(run.seeds[i])) : std::string();
       m.trajectory_png = dir.path() + "/trajectory" + suffix + ".png";
       m.video_mp4 = dir.path() + "/episode" + suffix + ".mp4";
       m.title = factory->name() + ", " + ScenarioName(scenario) + ", seed " + std::to_string(run.seeds[i]);

@@ -107,16 +107,16 @@ TEST(RunPresetsTest, ScenarioPresetsTrainTheShippedPoliciesNetwork) {
   }
 }
 
-// The scenario presets' recipe (docs/training.md, "The recipe"): return scaling where it was
-// measured to reach the thesis's results sooner (single-room: three seeds; multi-room: the
-// time-to-result run), set in the preset, so that it does not follow the schema's default.
+// The scenario presets' recipe (docs/training.md, "The recipe"): return scaling, measured to reach
+// the thesis's results sooner in each scenario (single-room: three seeds; multi-room and
+// varying-doorway: the time-to-result runs), set in the preset, so that it does not follow the
+// schema's default.
 TEST(RunPresetsTest, ScenarioPresetsScaleRewardsWhereMeasured) {
-  for (const auto& [scenario, scaled] : {std::pair{"single-room", true}, std::pair{"multi-room", true},
-                                         std::pair{"varying-doorway", false}}) {
+  for (const char* scenario : {"single-room", "multi-room", "varying-doorway"}) {
     RunConfig cfg;
     LoadConfigFile(std::string("deploy/configs/") + scenario + ".pbtxt", &cfg);
-    EXPECT_EQ(cfg.ppo().has_normalize_reward(), scaled) << scenario;
-    EXPECT_EQ(cfg.ppo().normalize_reward(), scaled) << scenario;
+    EXPECT_TRUE(cfg.ppo().has_normalize_reward()) << scenario;
+    EXPECT_TRUE(cfg.ppo().normalize_reward()) << scenario;
     EXPECT_EQ(cfg.network().precision(), "fp32") << scenario;
   }
 }
