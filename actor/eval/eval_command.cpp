@@ -189,9 +189,10 @@ EvaluateResult Pool(const PoolOptions& o) {
   if (o.name.empty()) throw ConfigError("pool: --name NAME: required (the pooled method's name)");
   std::vector<MethodResult> parts;
   for (const auto& d : o.dirs) {
+    MethodResult m = LoadMethodResult(d);  // first: an IoError names a folder that is not there
     for (const auto& p : parts)
       if (std::filesystem::equivalent(p.dir, d)) throw ConfigError("pool: " + d + " is given twice");
-    parts.push_back(LoadMethodResult(d));
+    parts.push_back(std::move(m));
   }
   const MethodResult& first = parts.front();
   std::vector<EpisodeRecord> records;

@@ -65,6 +65,8 @@ UpdateStats PpoUpdater::Update(const RolloutBatch& batch) {
     }
     stats.version = version_;
     stats.env_steps = env_steps_;
+    // The statistics as the update leaves them: a skipped update has rolled its batch back out.
+    if (cfg_.normalize_reward()) stats.return_stats = return_scale_.ToProto();
     return stats;
   };
 
@@ -85,7 +87,6 @@ UpdateStats PpoUpdater::Update(const RolloutBatch& batch) {
   const ReturnScale saved_scale = return_scale_;
   if (cfg_.normalize_reward()) return_scale_.Observe(batch, cfg_.gamma());
   stats.reward_scale = cfg_.normalize_reward() ? return_scale_.scale() : 1.0;
-  if (cfg_.normalize_reward()) stats.return_stats = return_scale_.ToProto();
   const Advantages adv = ComputeGae(batch, cfg_.gamma(), cfg_.gae_lambda(), stats.reward_scale);
   stats.explained_variance = ExplainedVariance(batch.values, adv.returns);
 

@@ -38,7 +38,7 @@ struct UpdateStats {
   double explained_variance = 0;  // of the behaviour values for the GAE returns, over the batch
   double learning_rate = 0;
   double reward_scale = 1;        // what the rewards were multiplied by (ppo.normalize_reward)
-  std::optional<ReturnStats> return_stats;  // with ppo.normalize_reward: the statistics after this batch
+  std::optional<ReturnStats> return_stats;  // with ppo.normalize_reward: the statistics after the update (skipped or not)
   int64_t minibatches = 0;
   int64_t samples = 0;            // samples trained on: epochs x batch
   double seconds = 0;             // wall time of the update

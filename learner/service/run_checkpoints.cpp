@@ -48,14 +48,14 @@ int64_t RunCheckpoints::WarmStart(const std::string& model_dir, PpoUpdater* upda
   const int64_t env_steps = lines.back().env_steps(), update = static_cast<int64_t>(lines.back().update());
   // The return scale goes on from the last line's statistics: started afresh, it would be the
   // first batch's alone, and the critic's targets would change scale at the warm start.
-  const bool scaled = updater->config().normalize_reward();
-  if (scaled && lines.back().has_return_stats()) {
+  const bool scaled = updater->config().normalize_reward(), carried = scaled && lines.back().has_return_stats();
+  if (carried) {
     if (const std::string why = ReturnScale::Problem(lines.back().return_stats()); !why.empty())
       throw IoError("--warm-start: the last line of " + metrics + ": " + why);
   }
   const uint64_t version = nn::LoadWeightsProto(w, &updater->net());
   updater->Restore(version, env_steps);
-  if (scaled && lines.back().has_return_stats()) {
+  if (carried) {
     updater->return_scale().FromProto(lines.back().return_stats());
   } else if (scaled) {
     spdlog::warn("warm start from {}: its metrics.jsonl has no return_stats (written before they were logged); "

@@ -116,6 +116,15 @@ TEST_F(Pooling, RefusesWhatIsNotOneMethodOnTheSameWorlds) {
   fs::create_directories(root_ / "empty");
   PoolOptions o{{s1, (root_ / "empty").string()}, "full", out_.string()};
   EXPECT_THROW(Pool(o), IoError);
+  // One that does not exist: an IoError naming it too (not a filesystem error from the
+  // given-twice check).
+  o.dirs = {s1, (root_ / "nowhere").string()};
+  try {
+    Pool(o);
+    ADD_FAILURE() << "a missing folder was pooled";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("nowhere"), std::string::npos) << e.what();
+  }
   EXPECT_FALSE(fs::exists(out_ / "full-multi-room"));
 }
 

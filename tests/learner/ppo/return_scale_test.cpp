@@ -128,7 +128,10 @@ TEST(ReturnScaleTest, TheUpdaterScalesWithTheStatisticsIncludingThisBatchAndRoll
   // A batch with a NaN reward is refused before it touches the statistics.
   const ReturnStats kept = up.return_scale().ToProto();
   b.rewards[2] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_TRUE(up.Update(b).skipped);
+  const UpdateStats skipped = up.Update(b);
+  EXPECT_TRUE(skipped.skipped);
+  ASSERT_TRUE(skipped.return_stats.has_value());  // what the metrics line logs: the statistics kept
+  EXPECT_EQ(skipped.return_stats->count(), kept.count());
   EXPECT_EQ(up.return_scale().count(), kept.count());
   EXPECT_EQ(up.return_scale().mean(), kept.mean());
   // Off (the thesis's setting): the scale stays 1 and nothing is measured.
