@@ -135,6 +135,41 @@ def seeds_table(per_seed, rows):
     return "\n".join(lines)
 
 
+def training_folders(study, row):
+    """[(seed or None, folder)] of a row's trainings: <row>/seed-S/ of a study trained with
+    --seeds, in seed order, else <row>/ itself; those with a metrics.jsonl."""
+    out = []
+    for d in glob.glob(os.path.join(study, row, "seed-*")):
+        seed = os.path.basename(d)[len("seed-"):]
+        if seed.isdigit() and os.path.exists(os.path.join(d, "metrics.jsonl")):
+            out.append((int(seed), d))
+    if not out and os.path.exists(os.path.join(study, row, "metrics.jsonl")):
+        out.append((None, os.path.join(study, row)))
+    return sorted(out, key=lambda x: x[0] or 0)
+
+
+def cost_table(study, rows):
+    """Each training's env steps and wall-clock (its metrics.jsonl, summed over the pieces it ran
+    in), and the study's total; None when no row has a curve."""
+    lines = ["| row | seed | env steps | training wall-clock (min) | env steps/s |", "|---|---:|---:|---:|---:|"]
+    steps_total = wall_total = 0.0
+    for row in rows:
+        for seed, d in training_folders(study, row):
+            path = os.path.join(d, "metrics.jsonl")
+            curve = records.read_metrics(path)
+            if not curve:
+                continue
+            steps, wall = curve[-1]["env_steps"], records.training_wall_s(curve, path)
+            steps_total += steps
+            wall_total += wall
+            rate = f"{steps / wall:.0f}" if wall > 0 else "—"
+            lines.append(f"| {ROWS[row][1]} | {'—' if seed is None else seed} | {steps:,} | {wall / 60:.1f} | {rate} |")
+    if len(lines) == 2:
+        return None
+    lines.append(f"| **all** | | {steps_total:,.0f} | **{wall_total / 60:.1f}** ({wall_total / 3600:.1f} h) | |")
+    return "\n".join(lines)
+
+
 def tests_table(tests, thesis_tests, rows):
     lines = ["| row | mode | success p (binomial) | steps to success p (MWU) | residual H_μ p (MWU) | "
              "invalid actions p (MWU) | thesis: success, steps, residual, invalid |",
@@ -277,6 +312,18 @@ def run(a):
             "(every seed played the same evaluation worlds); these are the seeds one by one.",
             "",
             seeds_table(per_seed, list(ROWS)),
+            "",
+        ]
+    cost = cost_table(a.study, list(ROWS))
+    if cost:
+        text += [
+            "## Cost",
+            "",
+            "Each training's env steps and wall-clock, from its metrics.jsonl (the learner's clock, summed "
+            "over the sessions a training ran in; time it was stopped counts), on the machine it ran on; "
+            "evaluation is not included.",
+            "",
+            cost,
             "",
         ]
     text += [

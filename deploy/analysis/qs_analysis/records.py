@@ -183,6 +183,22 @@ def read_metrics(path):
             raise InputError(f"cannot read {path}: {e}") from None
 
 
+def training_wall_s(lines, where):
+    """The wall-clock seconds a training took, from its metrics.jsonl lines (read_metrics): each
+    learner process logs wall_time_s from its own start, so a run that went on in pieces (--resume,
+    --warm-start, a campaign's next session) restarts it; the pieces' last values are summed. Time
+    the processes were stopped (SIGSTOP) counts, as the learner cannot tell it from work."""
+    total, last = 0.0, None
+    for n, m in enumerate(lines, start=1):
+        if "wall_time_s" not in m:
+            raise InputError(f'{where}:{n}: no "wall_time_s"')
+        w = number(m["wall_time_s"], f"{where}:{n}", "wall_time_s")
+        if last is not None and w < last:
+            total += last  # a new learner process: the piece before it ended at `last`
+        last = w
+    return total + (last or 0.0)
+
+
 def _metrics_line(text, where):
     try:
         m = json.loads(text)

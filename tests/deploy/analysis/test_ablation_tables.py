@@ -131,3 +131,41 @@ def test_a_study_with_training_seeds_shows_each_seed_and_the_spread(qs_analysis,
             "success at t=512, seeds 0.00–0.02 for no-depth, no-local-map |") in text
     assert ("| sampled | the entropy-map ablations take fewer invalid actions than the full policy | **no** | "
             "no-local-map: 2.0 against 4.0, seeds 3.0–5.0, p = **0.2** |") in text
+
+
+def test_the_cost_of_each_training_and_the_total(qs_analysis, study, metrics):
+    # The full policy trained in two pieces (a session's stop, then --warm-start: the learner's
+    # clock restarts), the depth row in one; the local-map row has no curve and no cost line.
+    full = "".join(metrics(u, 8192 * u, 0) for u in (1, 2, 3)) + "".join(
+        metrics(u, 8192 * (3 + u), 0) for u in (1, 2))  # wall_time_s: 1.5 s per update from each start
+    (study / "full" / "metrics.jsonl").write_text(full)
+    (study / "no-depth" / "metrics.jsonl").write_text("".join(metrics(u, 4096 * u, 0) for u in range(1, 9)))
+    done = tables(qs_analysis, study)
+    assert done.returncode == 0, done.stderr
+    text = (study / "README.md").read_text().splitlines()
+    at = text.index("## Cost")
+    assert text[at + 4:at + 10] == [
+        "| row | seed | env steps | training wall-clock (min) | env steps/s |", "|---|---:|---:|---:|---:|",
+        "| full policy | — | 40,960 | 0.1 | 5461 |",  # 4.5 s + 3.0 s
+        "| depth image removed | — | 32,768 | 0.2 | 2731 |",  # 12 s
+        "| **all** | | 73,728 | **0.3** (0.0 h) | |",
+        "",
+    ]
+    # With --seeds the trainings are the seed folders', one line each, in seed order.
+    for seed in (2, 1):
+        (study / "full" / f"seed-{seed}").mkdir()
+        (study / "full" / f"seed-{seed}" / "metrics.jsonl").write_text(metrics(20 * seed, 8192 * 20 * seed, 0))
+    done = tables(qs_analysis, study)
+    assert done.returncode == 0, done.stderr
+    text = (study / "README.md").read_text().splitlines()
+    at = text.index("## Cost")
+    assert text[at + 6:at + 10] == [
+        "| full policy | 1 | 163,840 | 0.5 | 5461 |",
+        "| full policy | 2 | 327,680 | 1.0 | 5461 |",
+        "| depth image removed | — | 32,768 | 0.2 | 2731 |",
+        "| **all** | | 524,288 | **1.7** (0.0 h) | |",
+    ]
+    (study / "no-depth" / "metrics.jsonl").write_text(metrics(1, 4096, 0).replace('"wall_time_s":1.5,', ""))
+    done = tables(qs_analysis, study)
+    assert done.returncode == 1
+    assert done.stderr == f'ablation-tables: {study}/no-depth/metrics.jsonl:1: no "wall_time_s"\n'

@@ -67,6 +67,17 @@ def test_bad_metrics_lines_are_named_by_file_and_line(tmp_path, metrics, text, e
     assert str(e.value).startswith(f"{tmp_path}/{error}")
 
 
+def test_training_wall_clock_sums_the_pieces_a_run_went_on_in():
+    # wall_time_s counts from each learner's start: 3 updates, then a resumed piece of 2.
+    curve = [{"wall_time_s": w} for w in (20.0, 35.5, 50.0, 18.0, 33.0)]
+    assert records.training_wall_s(curve, "m.jsonl") == 83.0
+    assert records.training_wall_s([], "m.jsonl") == 0.0
+    with pytest.raises(InputError, match=r'^m.jsonl:2: no "wall_time_s"$'):
+        records.training_wall_s([{"wall_time_s": 1.0}, {}], "m.jsonl")
+    with pytest.raises(InputError, match=r'^m.jsonl:1: "wall_time_s" is "soon", not a number$'):
+        records.training_wall_s([{"wall_time_s": "soon"}], "m.jsonl")
+
+
 def test_a_missing_file_is_named(tmp_path):
     with pytest.raises(InputError, match=f"^{tmp_path}/none.jsonl does not exist$"):
         records.read_metrics(str(tmp_path / "none.jsonl"))
