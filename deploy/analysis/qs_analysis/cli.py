@@ -5,11 +5,11 @@ import argparse
 import sys
 
 from . import (ablation_tables, compare_curves, entropy_milestones, failure_table, flight_profile, models_table,
-               time_to_result, world_calibration)
+               seed_test, time_to_result, world_calibration)
 from .errors import InputError
 
 COMMANDS = [compare_curves, ablation_tables, models_table, failure_table, entropy_milestones, flight_profile,
-            world_calibration, time_to_result]
+            world_calibration, time_to_result, seed_test]
 
 
 def parser():

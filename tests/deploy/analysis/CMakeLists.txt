@@ -2,7 +2,7 @@
 # tests/python/ does. Each test writes its fixture files into a tmp_path; the plot tests skip
 # without gnuplot. Only the interpreter is needed: the package is standard library only.
 foreach(name records fmt cli compare_curves models_table ablation_tables failure_table entropy_milestones
-             flight_profile world_calibration time_to_result)
+             flight_profile world_calibration time_to_result seed_test)
   add_test(NAME Analysis.${name}
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

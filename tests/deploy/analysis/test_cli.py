@@ -5,7 +5,7 @@ import subprocess
 import pytest
 
 COMMANDS = ["compare-curves", "ablation-tables", "models-table", "failure-table", "entropy-milestones",
-            "flight-profile", "world-calibration"]
+            "flight-profile", "world-calibration", "time-to-result", "seed-test"]
 
 
 def test_help_lists_every_command(qs_analysis):
