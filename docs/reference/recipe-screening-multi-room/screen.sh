@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Recipe screening on multi-room: each line of queue.txt is "NAME SEED [--set k=v ...]"; the first
 # line without a finished evaluation is trained (deploy/configs/multi-room.pbtxt, the decided
-# recipe, 40 updates = 327,680 env steps, 2 actors) and then evaluated on the validation worlds
+# recipe, with the precision each line sets; 40 updates = 327,680 env steps, 2 actors) and then evaluated on the validation worlds
 # 60001-60200 (200 episodes, sampled), into $S/eval (runs/screen-mr). Waits while another training
 # runs; resumes an interrupted run; skips a run whose record is committed here; re-reads the queue,
 # so lines can be added while it runs.

@@ -88,20 +88,23 @@ TEST(RunPresetsTest, PresetsMatchTheThesisScenarios) {
 }
 
 // The scenario presets train the network every shipped policy was trained with (models/), so
-// that `bash deploy/run.sh` and `qs-train --config deploy/configs/NAME.pbtxt` reproduce them.
+// that `bash deploy/run.sh` and `qs-train --config deploy/configs/NAME.pbtxt` reproduce them. The
+// precision of the products is the recipe's (the next test), not the network's: it is left out.
 TEST(RunPresetsTest, ScenarioPresetsTrainTheShippedPoliciesNetwork) {
-  auto load = [](const std::string& path) {
+  auto network_of = [](const std::string& path) {
     RunConfig cfg;
     LoadConfigFile(path, &cfg);
+    cfg.mutable_network()->clear_precision();
+    cfg.mutable_network()->clear_bf16_parts();
     return cfg;
   };
-  const RunConfig shipped = load("models/multi-room/config.pbtxt");
+  const RunConfig shipped = network_of("models/multi-room/config.pbtxt");
   ASSERT_TRUE(shipped.network().critic_lstm());  // not the proto default, which the presets once trained
   const std::string network = ToTextConfig(shipped.network());
-  EXPECT_EQ(ToTextConfig(load("models/varying-doorway/config.pbtxt").network()), network);
-  EXPECT_EQ(ToTextConfig(load("deploy/configs/ablations/full.pbtxt").network()), network);
+  EXPECT_EQ(ToTextConfig(network_of("models/varying-doorway/config.pbtxt").network()), network);
+  EXPECT_EQ(ToTextConfig(network_of("deploy/configs/ablations/full.pbtxt").network()), network);
   for (const char* scenario : {"single-room", "multi-room", "varying-doorway"}) {
-    const RunConfig preset = load(std::string("deploy/configs/") + scenario + ".pbtxt");
+    const RunConfig preset = network_of(std::string("deploy/configs/") + scenario + ".pbtxt");
     EXPECT_EQ(preset.scenario().preset(), scenario);
     EXPECT_EQ(ToTextConfig(preset.network()), network) << "deploy/configs/" << scenario << ".pbtxt";
   }
@@ -111,13 +114,17 @@ TEST(RunPresetsTest, ScenarioPresetsTrainTheShippedPoliciesNetwork) {
 // the thesis's results sooner in each scenario (single-room: three seeds; multi-room and
 // varying-doorway: the time-to-result runs), set in the preset, so that it does not follow the
 // schema's default.
-TEST(RunPresetsTest, ScenarioPresetsScaleRewardsWhereMeasured) {
-  for (const char* scenario : {"single-room", "multi-room", "varying-doorway"}) {
+// The project's recipe where it was measured (docs/training.md, "The recipe"): return scaling in
+// all three; bf16 in single-room and multi-room, where it learned as fp32 at matched env steps;
+// varying-doorway stays fp32 until bf16 is measured there.
+TEST(RunPresetsTest, ScenarioPresetsTakeTheRecipeWhereMeasured) {
+  for (const auto& [scenario, precision] : {std::pair<const char*, const char*>{"single-room", "bf16"},
+                                            {"multi-room", "bf16"}, {"varying-doorway", "fp32"}}) {
     RunConfig cfg;
     LoadConfigFile(std::string("deploy/configs/") + scenario + ".pbtxt", &cfg);
     EXPECT_TRUE(cfg.ppo().has_normalize_reward()) << scenario;
     EXPECT_TRUE(cfg.ppo().normalize_reward()) << scenario;
-    EXPECT_EQ(cfg.network().precision(), "fp32") << scenario;
+    EXPECT_EQ(cfg.network().precision(), precision) << scenario;
   }
 }
 
