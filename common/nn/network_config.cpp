@@ -18,6 +18,9 @@ void ValidateNetwork(const NetworkConfig& c) {
   RequireRange("network.head_hidden_first", c.head_hidden_first(), 0, 8192);
   Require(!(c.critic_lstm() && c.critic_detached()), "network.critic_detached", c.critic_detached(),
           "excludes network.critic_lstm (a critic with its own LSTM has nothing to detach from)");
+  Require(c.critic_trains_encoders() || c.critic_lstm(), "network.critic_trains_encoders", "false",
+          "needs network.critic_lstm (without its own LSTM the critic's gradient reaches the encoders through the "
+          "shared one; network.critic_detached stops it there)");
   RequireRange("network.n_actions", c.n_actions(), 2, 1024);
   ParsePrecision("network.precision", c.precision());
   Require(c.init() == "orthogonal" || c.init() == "pytorch", "network.init", c.init(), "orthogonal or pytorch");
@@ -62,6 +65,7 @@ PolicyNetConfig FromProto(const NetworkConfig& c) {
   p.head_hidden_first = c.head_hidden_first();
   p.critic_lstm = c.critic_lstm();
   p.critic_detached = c.critic_detached();
+  p.critic_trains_encoders = c.critic_trains_encoders();
   p.n_actions = c.n_actions();
   p.init_seed = c.init_seed();
   p.init = c.init() == "pytorch" ? PolicyNetConfig::Init::kPytorch : PolicyNetConfig::Init::kOrthogonal;

@@ -22,6 +22,7 @@ struct PolicyNetConfig {
   int64_t head_hidden_first = 0;  // P: a first hidden layer in each head before head_hidden, 0 none
   bool critic_lstm = false;       // the critic has its own LSTM (state per env [h_actor, h_critic])
   bool critic_detached = false;   // the critic reads the LSTM's output; no value gradient into it
+  bool critic_trains_encoders = true;  // with critic_lstm: false drops the critic LSTM's input gradient
   int64_t n_actions = 6;          // A
   uint64_t init_seed = 1;
   enum class Init { kOrthogonal, kPytorch } init = Init::kOrthogonal;  // network.init

@@ -494,10 +494,11 @@ void PolicyNetT<T>::Backward(const T* dlogits, const T* dvalues) {
   T* dx = zeroed(ws.dx, N * X);
   T* dgates = Reserve(ws.dgates, N * 4 * H);
   if (cfg.critic_lstm) {
+    // critic_trains_encoders false: no input gradient, so the value loss stops at the critic's LSTM.
     const auto& o = off_->critic_lstm;
     LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + o.wih, P + o.whh,
-                    ws.critic_lstm(), dh_critic, dgates, dx, G + o.wih, G + o.whh, G + o.bih, G + o.bhh, nullptr,
-                    nullptr, gemm.critic_lstm);
+                    ws.critic_lstm(), dh_critic, dgates, cfg.critic_trains_encoders ? dx : nullptr, G + o.wih,
+                    G + o.whh, G + o.bih, G + o.bhh, nullptr, nullptr, gemm.critic_lstm);
   }
   const auto& lo = off_->lstm;
   LstmBackward<T>({X, H}, in.steps, in.batch, ws.x.data(), in.episode_start, P + lo.wih, P + lo.whh, ws.lstm(), dh,

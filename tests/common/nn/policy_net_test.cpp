@@ -207,6 +207,55 @@ TEST(PolicyNetTest, DetachedCriticTrainsOnlyItsHeadFromTheValue) {
   EXPECT_GT(g, 0.0);
 }
 
+// critic_trains_encoders false (with critic_lstm): the same function, the critic's own LSTM and
+// head still train on the value loss, but nothing before the LSTMs does: the encoders' gradient is
+// the policy's alone.
+TEST(PolicyNetTest, ACriticThatDoesNotTrainTheEncodersStopsAtItsLstm) {
+  PolicyNetConfig cfg = TinyConfig();
+  cfg.critic_lstm = true;
+  PolicyNetConfig kept_cfg = cfg;
+  kept_cfg.critic_trains_encoders = false;
+  PolicyNetT<double> shared(cfg), kept(kept_cfg);
+  ASSERT_EQ(shared.layout().Hash(), kept.layout().Hash());  // same tensors: weights exchange
+  Rng rng(22);
+  for (int64_t i = 0; i < shared.num_params(); ++i) shared.params()[i] = shared.params()[i] * 1.5 + rng.Uniform(-0.1, 0.1);
+  std::copy(shared.params(), shared.params() + shared.num_params(), kept.params());
+  Inputs in(cfg, 3, 2, rng);
+  const int64_t H = cfg.state_size(), A = cfg.n_actions;
+  const auto h0 = RandomVector(in.batch * H, rng), c0 = RandomVector(in.batch * H, rng);
+  const auto r_logits = RandomVector(in.n * A, rng), r_values = RandomVector(in.n, rng);
+  const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), cfg.image_size),
+                                              in.starts.data(), h0.data(), c0.data(), in.steps, in.batch};
+  shared.Evaluate(seq);
+  kept.Evaluate(seq);
+  for (int64_t i = 0; i < in.n; ++i) EXPECT_EQ(shared.values()[i], kept.values()[i]);
+  auto grads = [&](PolicyNetT<double>& net, const double* dl, const double* dv) {
+    net.ZeroGrad();
+    net.Backward(dl, dv);
+    return std::vector<double>(net.grads(), net.grads() + net.num_params());
+  };
+  const auto both = grads(kept, r_logits.data(), r_values.data());
+  const auto policy = grads(kept, r_logits.data(), nullptr);
+  const auto value = grads(kept, nullptr, r_values.data());
+  const auto shared_value = grads(shared, nullptr, r_values.data());
+  for (const auto& t : kept.layout().tensors()) {
+    const bool critic = t.name.rfind("critic.", 0) == 0 || t.name.rfind("critic_lstm.", 0) == 0;
+    const bool actor_side = t.name.rfind("actor.", 0) == 0 || t.name.rfind("lstm.", 0) == 0;
+    double mismatch = 0, value_in_encoders = 0, shared_in_encoders = 0, critic_vs_shared = 0;
+    for (int64_t i = t.offset; i < t.offset + t.size(); ++i) {
+      mismatch = std::max(mismatch, std::abs(both[i] - (critic ? value[i] : policy[i])));
+      if (!critic) value_in_encoders = std::max(value_in_encoders, std::abs(value[i]));
+      if (!critic && !actor_side) shared_in_encoders = std::max(shared_in_encoders, std::abs(shared_value[i]));
+      if (critic) critic_vs_shared = std::max(critic_vs_shared, std::abs(value[i] - shared_value[i]));
+    }
+    EXPECT_LT(mismatch, 1e-12) << t.name;
+    EXPECT_EQ(value_in_encoders, 0.0) << t.name << " received value gradient past the critic's LSTM";
+    EXPECT_EQ(critic_vs_shared, 0.0) << t.name << ": the critic's own gradient must not change";
+    // And the default passes it on into the encoders: the checks above could not hold there.
+    if (!critic && !actor_side) EXPECT_GT(shared_in_encoders, 0.0) << t.name;
+  }
+}
+
 // CountParameters (what ValidateNetwork bounds before anything is allocated) is the layout's size.
 TEST(PolicyNetTest, CountParametersMatchesTheLayoutAndHugeNetworksAreRefused) {
   NetworkConfig thesis;
@@ -245,6 +294,11 @@ TEST(PolicyNetTest, CountParametersMatchesTheLayoutAndHugeNetworksAreRefused) {
   EXPECT_THROW(ValidateNetwork(small), ConfigError);
   small.set_critic_lstm(false);
   EXPECT_EQ(CountParameters(small), PolicyNet(FromProto(small)).num_params());
+  small.set_critic_detached(false);
+  small.set_critic_trains_encoders(false);  // needs a critic LSTM to stop at
+  EXPECT_THROW(ValidateNetwork(small), ConfigError);
+  small.set_critic_lstm(true);
+  EXPECT_NO_THROW(ValidateNetwork(small));
   NetworkConfig huge;  // every width within its range; 10^11 parameters together
   huge.set_image_size(1024);
   huge.set_conv3_channels(1024);
