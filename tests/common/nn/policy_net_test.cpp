@@ -158,6 +158,35 @@ TEST(PolicyNetTest, AblatedInputsHaveNoBranch) {
   EXPECT_NE(no_action.layout().Hash(), no_depth.layout().Hash());
 }
 
+// Two networks with the same tensors and parameters that differ only in where gradients go
+// (critic_detached, critic_trains_encoders), evaluated on the same sequence, with random output
+// gradients to back-propagate: Grads(net, dl, dv) is the parameter gradient of either.
+struct GradientRouting {
+  PolicyNetT<double> reference, variant;
+  Inputs in;
+  std::vector<double> h0, c0, r_logits, r_values;
+  GradientRouting(const PolicyNetConfig& ref_cfg, const PolicyNetConfig& variant_cfg, Rng& rng)
+      : reference(ref_cfg), variant(variant_cfg), in(ref_cfg, 3, 2, rng) {
+    for (int64_t i = 0; i < reference.num_params(); ++i)
+      reference.params()[i] = reference.params()[i] * 1.5 + rng.Uniform(-0.1, 0.1);
+    std::copy(reference.params(), reference.params() + reference.num_params(), variant.params());
+    const int64_t H = ref_cfg.state_size();
+    h0 = RandomVector(in.batch * H, rng);
+    c0 = RandomVector(in.batch * H, rng);
+    r_logits = RandomVector(in.n * ref_cfg.n_actions, rng);
+    r_values = RandomVector(in.n, rng);
+    const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), ref_cfg.image_size),
+                                                in.starts.data(), h0.data(), c0.data(), in.steps, in.batch};
+    reference.Evaluate(seq);
+    variant.Evaluate(seq);
+  }
+  static std::vector<double> Grads(PolicyNetT<double>& net, const double* dl, const double* dv) {
+    net.ZeroGrad();
+    net.Backward(dl, dv);
+    return std::vector<double>(net.grads(), net.grads() + net.num_params());
+  }
+};
+
 // critic_detached: the same function as the shared network, but the value loss trains only the
 // critic head: every other tensor's gradient is the policy's alone.
 TEST(PolicyNetTest, DetachedCriticTrainsOnlyItsHeadFromTheValue) {
@@ -165,45 +194,30 @@ TEST(PolicyNetTest, DetachedCriticTrainsOnlyItsHeadFromTheValue) {
   cfg.head_hidden_first = 3;
   PolicyNetConfig detached_cfg = cfg;
   detached_cfg.critic_detached = true;
-  PolicyNetT<double> shared(cfg), detached(detached_cfg);
-  ASSERT_EQ(shared.layout().Hash(), detached.layout().Hash());  // same tensors: weights exchange
   Rng rng(21);
-  for (int64_t i = 0; i < shared.num_params(); ++i) shared.params()[i] = shared.params()[i] * 1.5 + rng.Uniform(-0.1, 0.1);
-  std::copy(shared.params(), shared.params() + shared.num_params(), detached.params());
-  Inputs in(cfg, 3, 2, rng);
-  const int64_t H = cfg.state_size(), A = cfg.n_actions;
-  const auto h0 = RandomVector(in.batch * H, rng), c0 = RandomVector(in.batch * H, rng);
-  const auto r_logits = RandomVector(in.n * A, rng), r_values = RandomVector(in.n, rng);
-  const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), cfg.image_size),
-                                              in.starts.data(), h0.data(), c0.data(), in.steps, in.batch};
-  shared.Evaluate(seq);
-  detached.Evaluate(seq);
-  for (int64_t i = 0; i < in.n; ++i) EXPECT_EQ(shared.values()[i], detached.values()[i]);
-  for (int64_t i = 0; i < in.n * A; ++i) EXPECT_EQ(shared.logits()[i], detached.logits()[i]);
-  auto grads = [&](const double* dl, const double* dv) {
-    detached.ZeroGrad();
-    detached.Backward(dl, dv);
-    return std::vector<double>(detached.grads(), detached.grads() + detached.num_params());
-  };
-  const auto both = grads(r_logits.data(), r_values.data());
-  const auto policy = grads(r_logits.data(), nullptr);
-  const auto value = grads(nullptr, r_values.data());
-  for (const auto& t : detached.layout().tensors()) {
-    const bool critic = t.name.rfind("critic.", 0) == 0;
+  GradientRouting t(cfg, detached_cfg, rng);
+  PolicyNetT<double>&shared = t.reference, &detached = t.variant;
+  ASSERT_EQ(shared.layout().Hash(), detached.layout().Hash());  // same tensors: weights exchange
+  for (int64_t i = 0; i < t.in.n; ++i) EXPECT_EQ(shared.values()[i], detached.values()[i]);
+  for (int64_t i = 0; i < t.in.n * cfg.n_actions; ++i) EXPECT_EQ(shared.logits()[i], detached.logits()[i]);
+  const auto both = t.Grads(detached, t.r_logits.data(), t.r_values.data());
+  const auto policy = t.Grads(detached, t.r_logits.data(), nullptr);
+  const auto value = t.Grads(detached, nullptr, t.r_values.data());
+  for (const auto& tensor : detached.layout().tensors()) {
+    const bool critic = tensor.name.rfind("critic.", 0) == 0;
     double value_elsewhere = 0, mismatch = 0;
-    for (int64_t i = t.offset; i < t.offset + t.size(); ++i) {
+    for (int64_t i = tensor.offset; i < tensor.offset + tensor.size(); ++i) {
       mismatch = std::max(mismatch, std::abs(both[i] - (critic ? value[i] : policy[i])));
       if (!critic) value_elsewhere = std::max(value_elsewhere, std::abs(value[i]));
     }
-    EXPECT_LT(mismatch, 1e-12) << t.name;
-    EXPECT_EQ(value_elsewhere, 0.0) << t.name << " received value gradient through the detached LSTM";
+    EXPECT_LT(mismatch, 1e-12) << tensor.name;
+    EXPECT_EQ(value_elsewhere, 0.0) << tensor.name << " received value gradient through the detached LSTM";
   }
   // And the shared network does pass it on: the check above could not hold there.
-  shared.ZeroGrad();
-  shared.Backward(nullptr, r_values.data());
+  const auto shared_value = t.Grads(shared, nullptr, t.r_values.data());
   const ParamTensor& lstm = shared.layout().Find("lstm.weight_ih");
   double g = 0;
-  for (int64_t i = lstm.offset; i < lstm.offset + lstm.size(); ++i) g = std::max(g, std::abs(shared.grads()[i]));
+  for (int64_t i = lstm.offset; i < lstm.offset + lstm.size(); ++i) g = std::max(g, std::abs(shared_value[i]));
   EXPECT_GT(g, 0.0);
 }
 
@@ -215,44 +229,31 @@ TEST(PolicyNetTest, ACriticThatDoesNotTrainTheEncodersStopsAtItsLstm) {
   cfg.critic_lstm = true;
   PolicyNetConfig kept_cfg = cfg;
   kept_cfg.critic_trains_encoders = false;
-  PolicyNetT<double> shared(cfg), kept(kept_cfg);
-  ASSERT_EQ(shared.layout().Hash(), kept.layout().Hash());  // same tensors: weights exchange
   Rng rng(22);
-  for (int64_t i = 0; i < shared.num_params(); ++i) shared.params()[i] = shared.params()[i] * 1.5 + rng.Uniform(-0.1, 0.1);
-  std::copy(shared.params(), shared.params() + shared.num_params(), kept.params());
-  Inputs in(cfg, 3, 2, rng);
-  const int64_t H = cfg.state_size(), A = cfg.n_actions;
-  const auto h0 = RandomVector(in.batch * H, rng), c0 = RandomVector(in.batch * H, rng);
-  const auto r_logits = RandomVector(in.n * A, rng), r_values = RandomVector(in.n, rng);
-  const PolicyNetT<double>::SequenceInput seq{PackedObs(in.obs.data(), in.av.data(), cfg.image_size),
-                                              in.starts.data(), h0.data(), c0.data(), in.steps, in.batch};
-  shared.Evaluate(seq);
-  kept.Evaluate(seq);
-  for (int64_t i = 0; i < in.n; ++i) EXPECT_EQ(shared.values()[i], kept.values()[i]);
-  auto grads = [&](PolicyNetT<double>& net, const double* dl, const double* dv) {
-    net.ZeroGrad();
-    net.Backward(dl, dv);
-    return std::vector<double>(net.grads(), net.grads() + net.num_params());
-  };
-  const auto both = grads(kept, r_logits.data(), r_values.data());
-  const auto policy = grads(kept, r_logits.data(), nullptr);
-  const auto value = grads(kept, nullptr, r_values.data());
-  const auto shared_value = grads(shared, nullptr, r_values.data());
-  for (const auto& t : kept.layout().tensors()) {
-    const bool critic = t.name.rfind("critic.", 0) == 0 || t.name.rfind("critic_lstm.", 0) == 0;
-    const bool actor_side = t.name.rfind("actor.", 0) == 0 || t.name.rfind("lstm.", 0) == 0;
+  GradientRouting t(cfg, kept_cfg, rng);
+  PolicyNetT<double>&shared = t.reference, &kept = t.variant;
+  ASSERT_EQ(shared.layout().Hash(), kept.layout().Hash());  // same tensors: weights exchange
+  for (int64_t i = 0; i < t.in.n; ++i) EXPECT_EQ(shared.values()[i], kept.values()[i]);
+  const auto both = t.Grads(kept, t.r_logits.data(), t.r_values.data());
+  const auto policy = t.Grads(kept, t.r_logits.data(), nullptr);
+  const auto value = t.Grads(kept, nullptr, t.r_values.data());
+  const auto shared_value = t.Grads(shared, nullptr, t.r_values.data());
+  for (const auto& tensor : kept.layout().tensors()) {
+    const std::string& name = tensor.name;
+    const bool critic = name.rfind("critic.", 0) == 0 || name.rfind("critic_lstm.", 0) == 0;
+    const bool actor_side = name.rfind("actor.", 0) == 0 || name.rfind("lstm.", 0) == 0;
     double mismatch = 0, value_in_encoders = 0, shared_in_encoders = 0, critic_vs_shared = 0;
-    for (int64_t i = t.offset; i < t.offset + t.size(); ++i) {
+    for (int64_t i = tensor.offset; i < tensor.offset + tensor.size(); ++i) {
       mismatch = std::max(mismatch, std::abs(both[i] - (critic ? value[i] : policy[i])));
       if (!critic) value_in_encoders = std::max(value_in_encoders, std::abs(value[i]));
       if (!critic && !actor_side) shared_in_encoders = std::max(shared_in_encoders, std::abs(shared_value[i]));
       if (critic) critic_vs_shared = std::max(critic_vs_shared, std::abs(value[i] - shared_value[i]));
     }
-    EXPECT_LT(mismatch, 1e-12) << t.name;
-    EXPECT_EQ(value_in_encoders, 0.0) << t.name << " received value gradient past the critic's LSTM";
-    EXPECT_EQ(critic_vs_shared, 0.0) << t.name << ": the critic's own gradient must not change";
+    EXPECT_LT(mismatch, 1e-12) << name;
+    EXPECT_EQ(value_in_encoders, 0.0) << name << " received value gradient past the critic's LSTM";
+    EXPECT_EQ(critic_vs_shared, 0.0) << name << ": the critic's own gradient must not change";
     // And the default passes it on into the encoders: the checks above could not hold there.
-    if (!critic && !actor_side) EXPECT_GT(shared_in_encoders, 0.0) << t.name;
+    if (!critic && !actor_side) EXPECT_GT(shared_in_encoders, 0.0) << name;
   }
 }
 
