@@ -110,21 +110,19 @@ TEST(RunPresetsTest, ScenarioPresetsTrainTheShippedPoliciesNetwork) {
   }
 }
 
-// The scenario presets' recipe (docs/training.md, "The recipe"): return scaling, measured to reach
-// the thesis's results sooner in each scenario (single-room: three seeds; multi-room and
-// varying-doorway: the time-to-result runs), set in the preset, so that it does not follow the
-// schema's default.
-// The project's recipe where it was measured (docs/training.md, "The recipe"): return scaling in
-// all three; bf16 in single-room and multi-room, where it learned as fp32 at matched env steps;
-// varying-doorway stays fp32 until bf16 is measured there.
-TEST(RunPresetsTest, ScenarioPresetsTakeTheRecipeWhereMeasured) {
-  for (const auto& [scenario, precision] : {std::pair<const char*, const char*>{"single-room", "bf16"},
-                                            {"multi-room", "bf16"}, {"varying-doorway", "fp32"}}) {
+// The project's recipe (docs/training.md, "The recipe"), set in each scenario preset so that it
+// does not follow the schema's defaults (Table 4.1, fp32): return scaling, measured to reach the
+// thesis's results sooner in each scenario (single-room: three seeds; multi-room and
+// varying-doorway: the time-to-result runs), and bf16, which learned as fp32 at matched env steps
+// in each (single-room and multi-room: three seeds; multi-room and varying-doorway: the
+// time-to-result runs met the thesis's row at fp32's update).
+TEST(RunPresetsTest, ScenarioPresetsTakeTheRecipe) {
+  for (const char* scenario : {"single-room", "multi-room", "varying-doorway"}) {
     RunConfig cfg;
     LoadConfigFile(std::string("deploy/configs/") + scenario + ".pbtxt", &cfg);
     EXPECT_TRUE(cfg.ppo().has_normalize_reward()) << scenario;
     EXPECT_TRUE(cfg.ppo().normalize_reward()) << scenario;
-    EXPECT_EQ(cfg.network().precision(), precision) << scenario;
+    EXPECT_EQ(cfg.network().precision(), "bf16") << scenario;
   }
 }
 
