@@ -89,13 +89,15 @@ TEST(RunPresetsTest, PresetsMatchTheThesisScenarios) {
 
 // The scenario presets train the network every shipped policy was trained with (models/), so
 // that `bash deploy/run.sh` and `qs-train --config deploy/configs/NAME.pbtxt` reproduce them. The
-// precision of the products is the recipe's (the next test), not the network's: it is left out.
+// precision of the products is the recipe's (the next test), not the network's, and the seed of
+// its initialisation is the run's (qs-train --seed writes it): both are left out.
 TEST(RunPresetsTest, ScenarioPresetsTrainTheShippedPoliciesNetwork) {
   auto network_of = [](const std::string& path) {
     RunConfig cfg;
     LoadConfigFile(path, &cfg);
     cfg.mutable_network()->clear_precision();
     cfg.mutable_network()->clear_bf16_parts();
+    cfg.mutable_network()->clear_init_seed();
     return cfg;
   };
   const RunConfig shipped = network_of("models/multi-room/config.pbtxt");
