@@ -23,6 +23,9 @@ constexpr int kSteps = 512;
 TEST(ShippedModelExportTest, MultiRoomFixed16MatchesOverAFullEpisodeInOpenCv) {
   RunConfig cfg;
   LoadConfigFile("models/multi-room/config.pbtxt", &cfg);
+  // The policy trained with bf16 products; the exported model computes in fp32, as ONNX runtimes
+  // do, so the reference it is held to is PolicyNet in fp32 too.
+  cfg.mutable_network()->set_precision("fp32");
   ValidateRunConfig(cfg);
   nn::PolicyNet trained(nn::FromProto(cfg.network()));
   nn::LoadWeightsProto(nn::LoadWeightsFile("models/multi-room/weights.pb"), &trained);
