@@ -74,8 +74,9 @@ TEST(ShippedModelExportTest, MultiRoomFixed16MatchesOverAFullEpisodeInOpenCv) {
               "value %.3g; OpenCV against PolicyNet: logits %.3g, value %.3g\n",
               kSteps, same, logit_error, value_error, a.logit_error, a.value_error);
   EXPECT_EQ(same, kSteps) << "fixed16 weights change the trained policy's actions";
-  // Measured 3.7e-5 and 2.4e-5 (docs/deployment.md): the stored model is within the 1e-4 of the
-  // trained weights too, not only of itself.
+  // Measured 3.7e-5 and 2.4e-5 for the 5 M policy of docs/deployment.md's table, 1.9e-5 and 2.1e-5
+  // for the policy shipped since: the stored model is within the 1e-4 of the trained weights
+  // too, not only of itself.
   EXPECT_LT(logit_error, 1e-4);
   EXPECT_LT(value_error, 1e-4);
 }
