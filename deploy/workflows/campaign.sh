@@ -235,6 +235,7 @@ for preset in "${presets[@]}"; do
     mapfile -t parts < <(ls -d "$out/$name/seed-"*/eval/"$name-s"*"-$blabel-$mode-$scenario" |
                          sed 's/.*\/seed-\([0-9]*\)\/eval\/.*/\1 &/' | sort -n | cut -d' ' -f2-)
     "$bin/qs-eval" pool "${parts[@]}" --name "$name-$blabel-$mode" --out "$out/$name/eval" > /dev/null
+    gzip -9 -f "$out/$name/eval/$name-$blabel-$mode-$scenario/episodes.csv"  # as each seed's records
   done
 done
 

@@ -73,6 +73,8 @@ for name in base nopenalty; do
     [ -f "$pooled" ] || { cat "$work/seeds.log"; fail "no pooled $pooled"; }
     grep -q '"episodes": 6' "$pooled" && grep -q "\"pooled_from\": \[\"$name-s1-128-$mode\", \"$name-s2-128-$mode\"\]" "$pooled" ||
       { cat "$pooled"; fail "$pooled is not the two seeds' 3 episodes each"; }
+    [ -f "$(dirname "$pooled")/episodes.csv.gz" ] && [ ! -e "$(dirname "$pooled")/episodes.csv" ] ||
+      fail "the pooled records beside $pooled were not gzipped"
   done
 done
 cmp -s "$work/seeds/base/seed-1/weights.pb" "$work/seeds/base/seed-2/weights.pb" && fail "the two seeds trained the same weights"
