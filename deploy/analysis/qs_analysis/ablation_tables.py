@@ -217,7 +217,10 @@ def findings(summaries, tests, dirs, compare, mode, per_seed):
                          + ", ".join(f"{r}{seed_range(per_seed, r, mode, 'success_rate_end', 2)}"
                                      for r in have if r != "no-depth"))
         out.append(("the depth ablation is the worst on success and on residual entropy", holds, "; ".join(parts)))
-    # 2. Every ablation needs more steps to success than the full policy (MWU, p < 0.05).
+    # 2. Every ablation needs more steps to success than the full policy (MWU, p < 0.05); without
+    #    an evaluated ablation there is nothing to decide, and the finding is left out.
+    if not have:
+        return out
     parts, holds = [], True
     for row in have:
         p = tests[(row, mode)]["steps_to_success_p"]
@@ -225,7 +228,7 @@ def findings(summaries, tests, dirs, compare, mode, per_seed):
         n = summaries[(row, mode)]["steps_to_success"]
         steps = (f"{n['mean']:.1f} steps, {n['n']} success{'es' if n['n'] != 1 else ''}" if n["n"] else "no successes")
         parts.append(f"{row}: p = {p_text(p)} ({steps}{seed_range(per_seed, row, mode, 'steps_to_success', 1)})")
-    if per_seed and have:
+    if per_seed:
         full_steps = summaries[("full", mode)]["steps_to_success"]["mean"]
         parts.append(f"full policy: {full_steps:.1f} steps{seed_range(per_seed, 'full', mode, 'steps_to_success', 1)}")
     out.append(("every ablation needs more steps to success than the full policy", holds, "; ".join(parts)))
@@ -329,19 +332,28 @@ def run(a):
     text += [
         "## The thesis's findings at this budget",
         "",
-        "| mode | finding | holds | evidence (one-sided tests) |",
-        "|---|---|---|---|",
     ]
+    decided = []
     with tempfile.TemporaryDirectory() as tmp:
         compare = Compare(os.path.join(a.bin, "qs-eval"), tmp)
         for mode in MODES:
             if ("full", mode) not in summaries:
                 continue
             for finding, holds, evidence in findings(summaries, tests, dirs, compare, mode, per_seed):
-                text.append(f"| {mode} | {finding} | {'yes' if holds else '**no**'} | {evidence} |")
+                decided.append(f"| {mode} | {finding} | {'yes' if holds else '**no**'} | {evidence} |")
+    if decided:
+        text += ["| mode | finding | holds | evidence (one-sided tests) |", "|---|---|---|---|"] + decided
+    else:
+        text.append("None decided yet: each compares ablations with the full policy, and no ablation row is evaluated.")
     missing = [r for r in ROWS if (r, "sampled") not in summaries]
     if missing:
         text += ["", "Rows not trained yet: " + ", ".join(missing) + "."]
+    # A row whose campaign has trained some of its seeds: in the seeds' table, not yet pooled.
+    partial = [f"{r} (seed{'s' if len(per_seed[(r, 'sampled')]) > 1 else ''} "
+               f"{', '.join(str(seed) for seed, _ in per_seed[(r, 'sampled')])})"
+               for r in missing if (r, "sampled") in per_seed]
+    if partial:
+        text += ["", "Of these, trained for some seeds and not pooled yet: " + ", ".join(partial) + "."]
     with open(out, "w") as f:
         f.write("\n".join(text) + "\n")
     print(f"wrote {out}")

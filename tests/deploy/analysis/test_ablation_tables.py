@@ -169,3 +169,29 @@ def test_the_cost_of_each_training_and_the_total(qs_analysis, study, metrics):
     done = tables(qs_analysis, study)
     assert done.returncode == 1
     assert done.stderr == f'ablation-tables: {study}/no-depth/metrics.jsonl:1: no "wall_time_s"\n'
+
+
+def test_a_study_in_progress_states_no_finding_without_an_ablation(qs_analysis, study):
+    # Only the full row is pooled; the depth row has seed 1 of its seeds in (campaign.sh --seeds,
+    # stopped between seeds). "Every ablation is slower" over no ablation would hold vacuously:
+    # it is left out, and the depth row is named as trained in part.
+    for row in ("no-local-map", "no-depth"):
+        for d in (study / row / "eval").iterdir():
+            (d / "summary.json").unlink()
+            d.rmdir()
+    d = study / "no-depth" / "seed-1" / "eval" / "no-depth-s1-1M-sampled-multi-room"
+    d.mkdir(parents=True)
+    (d / "summary.json").write_text(json.dumps({
+        "method": "no-depth-s1-1M-sampled", "scenario": "multi-room", "success_rate_mid": 0.1,
+        "success_rate_end": 0.3, "steps_to_success": stat_(290.0, 30.0, 60),
+        "residual_entropy": stat_(0.05, 0.01, 200), "invalid_actions": stat_(8.0, 1.0, 200)}))
+    done = tables(qs_analysis, study)
+    assert done.returncode == 0, done.stderr
+    text = (study / "README.md").read_text().splitlines()
+    assert "| depth image removed | sampled | 1 | 0.10 / 0.30 | 290.0 ± 30.0 | 0.0500 ± 0.0100 | 8.0 ± 1.0 |" in text
+    at = text.index("## The thesis's findings at this budget")
+    assert text[at + 2:at + 4] == [
+        "None decided yet: each compares ablations with the full policy, and no ablation row is evaluated.", ""]
+    assert text[-3:] == [
+        "Rows not trained yet: no-local-map, no-entropy-maps, no-depth, no-action-vector, no-time-penalty, "
+        "no-collision-penalty.", "", "Of these, trained for some seeds and not pooled yet: no-depth (seed 1)."]
